@@ -1,0 +1,753 @@
+// hexvolume-render: render a hexahedral mesh (or the built-in test mesh) to a PNG
+// with one of HexVolume's methods, and report how long it took.
+//
+// Exit status: 0 on success, 2 on bad arguments or input (one line on stderr),
+// 1 when rendering itself failed.
+
+#include "vtkAppendFilter.h"
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkDataSetReader.h"
+#include "vtkExodusIIReader.h"
+#include "vtkHexahedralReferenceRenderer.h"
+#include "vtkHexahedralTestMeshSource.h"
+#include "vtkImageData.h"
+#include "vtkMath.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkOutputWindow.h"
+#include "vtkPNGWriter.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPremultipliedOverBackground.h"
+#include "vtkSmartPointer.h"
+#include "vtkTimerLog.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
+#include "vtkXMLStructuredGridReader.h"
+#include "vtkXMLUnstructuredGridReader.h"
+#include "vtksys/SystemTools.hxx"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+constexpr int kExitBadInput = 2;
+constexpr int kExitRenderFailed = 1;
+
+/// A usage or input error: reported as one line on stderr, exit status 2.
+struct InputError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+//------------------------------------------------------------------------------
+// VTK's messages: warnings are passed on as one line each, errors are kept so that
+// a failure is reported as one line rather than VTK's multi-line blocks.
+class OneLineOutputWindow : public vtkOutputWindow
+{
+public:
+  static OneLineOutputWindow* New();
+  vtkTypeMacro(OneLineOutputWindow, vtkOutputWindow);
+
+  void DisplayErrorText(const char* text) override
+  {
+    if (this->FirstError.empty())
+    {
+      this->FirstError = LastLine(text);
+    }
+  }
+  void DisplayWarningText(const char* text) override
+  {
+    std::cerr << "hexvolume-render: warning: " << LastLine(text) << "\n";
+  }
+  void DisplayGenericWarningText(const char* text) override { this->DisplayWarningText(text); }
+  void DisplayText(const char* text) override { std::cerr << LastLine(text) << "\n"; }
+  void DisplayDebugText(const char*) override {}
+
+  std::string TakeError()
+  {
+    std::string e;
+    e.swap(this->FirstError);
+    return e;
+  }
+
+private:
+  static std::string LastLine(const char* text)
+  {
+    std::string s = text ? text : "";
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r'))
+    {
+      s.pop_back();
+    }
+    const size_t nl = s.find_last_of('\n');
+    s = nl == std::string::npos ? s : s.substr(nl + 1);
+    // "vtkFoo (0x1234): message" -> "vtkFoo: message"
+    const size_t paren = s.find(" (0x");
+    const size_t close = s.find("): ", paren == std::string::npos ? 0 : paren);
+    if (paren != std::string::npos && close != std::string::npos)
+    {
+      s = s.substr(0, paren) + s.substr(close + 1);
+    }
+    return s;
+  }
+  std::string FirstError;
+};
+vtkStandardNewMacro(OneLineOutputWindow);
+
+//------------------------------------------------------------------------------
+struct Options
+{
+  std::string Input;
+  std::string Array;
+  std::string Method = "reference";
+  int Order = 4;
+  int Width = 256;
+  int Height = 256;
+  double Azimuth = 30.0;
+  double Elevation = 25.0;
+  double Zoom = 1.0;
+  std::string TransferFunction = "default";
+  double UnitDistance = 0.0; // 0: from the mesh, as ParaView does
+  double Tolerance = 1e-6;
+  double Background[3] = { 0.0, 0.0, 0.0 };
+  std::string Output = "hexvolume.png";
+  int Threads = 0;
+  bool Json = false;
+};
+
+struct Method
+{
+  const char* Name;
+  const char* Description;
+};
+
+// Every method named here exists; the help text is built from this table.
+const Method kMethods[] = {
+  { "reference", "CPU reference renderer: exact traversal and field, error-controlled (ground truth)" },
+};
+
+void PrintHelp()
+{
+  std::cout
+    << "Usage: hexvolume-render [options] [FILE]\n"
+       "Render an unstructured hexahedral mesh with HexVolume and write a PNG.\n"
+       "FILE: .vtu, legacy .vtk, .vts or Exodus .ex2/.exo/.e (structured grids become\n"
+       "hexahedra); without FILE, the built-in test mesh (vtkHexahedralTestMeshSource).\n\n"
+       "Options:\n"
+       "  --array NAME        scalar array (point data, else cell data; default: active scalars)\n"
+       "  --method NAME       rendering method (default reference):\n";
+  for (const Method& m : kMethods)
+  {
+    std::cout << "                        " << m.Name << ": " << m.Description << "\n";
+  }
+  std::cout
+    << "  --order N           Gauss-Legendre order of the quadrature method, 1..16 (default 4)\n"
+       "  --size WxH          image size in pixels (default 256x256)\n"
+       "  --azimuth DEG       camera azimuth about the mesh (default 30)\n"
+       "  --elevation DEG     camera elevation (default 25)\n"
+       "  --zoom F            camera zoom factor (default 1)\n"
+       "  --tf PRESET|FILE    transfer function: default (cool to warm, diverging), grayscale,\n"
+       "                      rainbow, peaks (narrow opacity peaks), or a file of lines\n"
+       "                      'scalar r g b opacity' ('# ' comments; a line 'relative' makes\n"
+       "                      scalars fractions of the data range)\n"
+       "  --unit-distance U   ScalarOpacityUnitDistance (default: bounds diagonal / cells^(1/3))\n"
+       "  --tolerance E       error tolerance per pixel of the reference method (default 1e-6)\n"
+       "  --background R,G,B  background colour, components in [0,1] (default 0,0,0)\n"
+       "  --threads N         threads for the CPU methods (default: all)\n"
+       "  --output FILE.png   output image (default hexvolume.png)\n"
+       "  --json              print the timings as one JSON object\n"
+       "  --help              this text\n";
+}
+
+double ParseNumber(const std::string& option, const std::string& text)
+{
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+  {
+    throw InputError("option " + option + " needs a number, got '" + text + "'");
+  }
+  return v;
+}
+
+int ParseInteger(const std::string& option, const std::string& text)
+{
+  const double v = ParseNumber(option, text);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+  {
+    throw InputError("option " + option + " needs an integer, got '" + text + "'");
+  }
+  return static_cast<int>(v);
+}
+
+Options ParseArguments(int argc, char* argv[], bool& help)
+{
+  Options o;
+  help = false;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size())
+      {
+        throw InputError("option " + a + " needs a value");
+      }
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h")
+    {
+      help = true;
+      return o;
+    }
+    else if (a == "--array")
+    {
+      o.Array = value();
+    }
+    else if (a == "--method")
+    {
+      o.Method = value();
+      bool known = false;
+      for (const Method& m : kMethods)
+      {
+        known = known || o.Method == m.Name;
+      }
+      if (!known)
+      {
+        throw InputError("unknown method '" + o.Method + "' (see --help)");
+      }
+    }
+    else if (a == "--order")
+    {
+      o.Order = ParseInteger(a, value());
+      if (o.Order < 1 || o.Order > 16)
+      {
+        throw InputError("--order must be in 1..16");
+      }
+    }
+    else if (a == "--size")
+    {
+      const std::string v = value();
+      const size_t x = v.find('x');
+      if (x == std::string::npos)
+      {
+        throw InputError("--size needs WxH, got '" + v + "'");
+      }
+      o.Width = ParseInteger(a, v.substr(0, x));
+      o.Height = ParseInteger(a, v.substr(x + 1));
+      if (o.Width < 1 || o.Height < 1 || o.Width > 16384 || o.Height > 16384)
+      {
+        throw InputError("--size must be between 1x1 and 16384x16384");
+      }
+    }
+    else if (a == "--azimuth")
+    {
+      o.Azimuth = ParseNumber(a, value());
+    }
+    else if (a == "--elevation")
+    {
+      o.Elevation = ParseNumber(a, value());
+    }
+    else if (a == "--zoom")
+    {
+      o.Zoom = ParseNumber(a, value());
+      if (!(o.Zoom > 0))
+      {
+        throw InputError("--zoom must be positive");
+      }
+    }
+    else if (a == "--tf")
+    {
+      o.TransferFunction = value();
+    }
+    else if (a == "--unit-distance")
+    {
+      o.UnitDistance = ParseNumber(a, value());
+      if (!(o.UnitDistance > 0))
+      {
+        throw InputError("--unit-distance must be positive");
+      }
+    }
+    else if (a == "--tolerance")
+    {
+      o.Tolerance = ParseNumber(a, value());
+      if (!(o.Tolerance >= 1e-12 && o.Tolerance <= 0.1))
+      {
+        throw InputError("--tolerance must be in [1e-12, 0.1]");
+      }
+    }
+    else if (a == "--background")
+    {
+      std::stringstream ss(value());
+      std::string part;
+      for (int c = 0; c < 3; ++c)
+      {
+        if (!std::getline(ss, part, ','))
+        {
+          throw InputError("--background needs R,G,B");
+        }
+        o.Background[c] = ParseNumber(a, part);
+      }
+    }
+    else if (a == "--threads")
+    {
+      o.Threads = ParseInteger(a, value());
+      if (o.Threads < 0)
+      {
+        throw InputError("--threads must be >= 0");
+      }
+    }
+    else if (a == "--output" || a == "-o")
+    {
+      o.Output = value();
+    }
+    else if (a == "--json")
+    {
+      o.Json = true;
+    }
+    else if (!a.empty() && a[0] == '-')
+    {
+      throw InputError("unknown option '" + a + "' (see --help)");
+    }
+    else if (o.Input.empty())
+    {
+      o.Input = a;
+    }
+    else
+    {
+      throw InputError("more than one input file given ('" + o.Input + "', '" + a + "')");
+    }
+  }
+  return o;
+}
+
+//------------------------------------------------------------------------------
+// Input: any reader's output appended into one vtkUnstructuredGrid (structured
+// grids become hexahedra, image data voxels; Exodus blocks are merged).
+vtkSmartPointer<vtkUnstructuredGrid> ToUnstructured(vtkDataObject* data)
+{
+  vtkNew<vtkAppendFilter> append;
+  append->MergePointsOn();
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(data))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        append->AddInputData(ds);
+      }
+    }
+  }
+  else if (auto* ds = vtkDataSet::SafeDownCast(data))
+  {
+    append->AddInputData(ds);
+  }
+  if (append->GetNumberOfInputConnections(0) == 0)
+  {
+    return nullptr;
+  }
+  append->Update();
+  return append->GetOutput();
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(const std::string& path, OneLineOutputWindow* messages)
+{
+  if (path.empty())
+  {
+    vtkNew<vtkHexahedralTestMeshSource> source;
+    source->Update();
+    return source->GetOutput();
+  }
+  if (!vtksys::SystemTools::FileExists(path, true))
+  {
+    throw InputError("cannot read '" + path + "': no such file");
+  }
+  const std::string ext = vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(path));
+  vtkSmartPointer<vtkAlgorithm> reader;
+  if (ext == ".vtu")
+  {
+    auto r = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (ext == ".vts")
+  {
+    auto r = vtkSmartPointer<vtkXMLStructuredGridReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (ext == ".vtk")
+  {
+    auto r = vtkSmartPointer<vtkDataSetReader>::New();
+    r->SetFileName(path.c_str());
+    r->ReadAllScalarsOn();
+    r->ReadAllVectorsOn();
+    r->ReadAllFieldsOn();
+    reader = r;
+  }
+  else if (ext == ".ex2" || ext == ".exo" || ext == ".e" || ext == ".g")
+  {
+    auto r = vtkSmartPointer<vtkExodusIIReader>::New();
+    r->SetFileName(path.c_str());
+    if (!r->CanReadFile(path.c_str()))
+    {
+      throw InputError("cannot read '" + path + "': not an Exodus II file");
+    }
+    r->UpdateInformation();
+    r->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
+    r->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ATTRIB, 1);
+    r->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
+    r->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ELEM_CONN, 1);
+    reader = r;
+  }
+  else
+  {
+    throw InputError("cannot read '" + path + "': unknown extension '" + ext +
+      "' (expected .vtu, .vtk, .vts, .ex2, .exo)");
+  }
+  reader->Update();
+  const std::string error = messages->TakeError();
+  vtkSmartPointer<vtkUnstructuredGrid> grid =
+    error.empty() ? ToUnstructured(reader->GetOutputDataObject(0)) : nullptr;
+  if (!error.empty() || !grid || grid->GetNumberOfCells() == 0)
+  {
+    throw InputError(
+      "cannot read '" + path + "': " + (error.empty() ? std::string("no cells in the file") : error));
+  }
+  return grid;
+}
+
+/// The scalar array: by name (point data, then cell data) or the active scalars.
+void SelectArray(vtkUnstructuredGrid* grid, const std::string& name, vtkDataArray*& array, int& association)
+{
+  association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  if (name.empty())
+  {
+    array = grid->GetPointData()->GetScalars();
+    if (!array)
+    {
+      association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
+      array = grid->GetCellData()->GetScalars();
+    }
+    if (!array && grid->GetPointData()->GetNumberOfArrays() > 0)
+    {
+      association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+      array = grid->GetPointData()->GetArray(0);
+    }
+    if (!array)
+    {
+      throw InputError("the mesh has no scalar array to render");
+    }
+    return;
+  }
+  array = grid->GetPointData()->GetArray(name.c_str());
+  if (!array)
+  {
+    association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
+    array = grid->GetCellData()->GetArray(name.c_str());
+  }
+  if (!array)
+  {
+    std::string known;
+    for (vtkFieldData* fd : { static_cast<vtkFieldData*>(grid->GetPointData()),
+           static_cast<vtkFieldData*>(grid->GetCellData()) })
+    {
+      for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
+      {
+        if (fd->GetArrayName(i))
+        {
+          known += (known.empty() ? "" : ", ") + std::string(fd->GetArrayName(i));
+        }
+      }
+    }
+    throw InputError("unknown array '" + name + "' (the mesh has: " + (known.empty() ? "none" : known) + ")");
+  }
+}
+
+/// Scalar range of the array as it is rendered (magnitude for vectors).
+void ArrayRange(vtkDataArray* array, double range[2])
+{
+  array->GetRange(range, array->GetNumberOfComponents() == 1 ? 0 : -1);
+  if (!(range[1] > range[0]))
+  {
+    range[1] = range[0] + 1.0;
+  }
+}
+
+struct TFPoint
+{
+  double S, R, G, B, A;
+};
+
+void BuildTransferFunction(const std::string& spec, const double range[2], vtkVolumeProperty* property)
+{
+  vtkNew<vtkColorTransferFunction> color;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  const double lo = range[0], w = range[1] - range[0];
+  auto at = [lo, w](double f) { return lo + f * w; };
+  if (spec == "default")
+  {
+    // ParaView's default map: "Cool to Warm", diverging colour space, opacity ramp.
+    color->SetColorSpaceToDiverging();
+    color->AddRGBPoint(at(0.0), 0.231, 0.299, 0.754);
+    color->AddRGBPoint(at(0.5), 0.865, 0.865, 0.865);
+    color->AddRGBPoint(at(1.0), 0.706, 0.016, 0.150);
+    opacity->AddPoint(at(0.0), 0.0);
+    opacity->AddPoint(at(1.0), 1.0);
+  }
+  else if (spec == "grayscale")
+  {
+    color->AddRGBPoint(at(0.0), 0.0, 0.0, 0.0);
+    color->AddRGBPoint(at(1.0), 1.0, 1.0, 1.0);
+    opacity->AddPoint(at(0.0), 0.0);
+    opacity->AddPoint(at(1.0), 1.0);
+  }
+  else if (spec == "rainbow")
+  {
+    color->SetColorSpaceToHSV();
+    color->HSVWrapOff();
+    color->AddHSVPoint(at(0.0), 0.667, 1.0, 1.0);
+    color->AddHSVPoint(at(1.0), 0.0, 1.0, 1.0);
+    opacity->AddPoint(at(0.0), 0.0);
+    opacity->AddPoint(at(1.0), 0.8);
+  }
+  else if (spec == "peaks")
+  {
+    // Narrow opacity peaks: where the methods differ most.
+    color->AddRGBPoint(at(0.0), 0.2, 0.4, 1.0);
+    color->AddRGBPoint(at(0.5), 1.0, 1.0, 0.3);
+    color->AddRGBPoint(at(1.0), 1.0, 0.2, 0.1);
+    opacity->AddPoint(at(0.0), 0.0);
+    for (double c : { 0.25, 0.5, 0.75 })
+    {
+      opacity->AddPoint(at(c - 0.03), 0.0);
+      opacity->AddPoint(at(c), 4.0);
+      opacity->AddPoint(at(c + 0.03), 0.0);
+    }
+    opacity->AddPoint(at(1.0), 0.0);
+  }
+  else
+  {
+    std::ifstream file(spec);
+    if (!file)
+    {
+      throw InputError("--tf '" + spec + "' is neither a preset (default, grayscale, rainbow, peaks) nor a readable file");
+    }
+    bool relative = false;
+    std::vector<TFPoint> points;
+    std::string line;
+    int lineNumber = 0;
+    while (std::getline(file, line))
+    {
+      ++lineNumber;
+      const size_t hash = line.find('#');
+      line = line.substr(0, hash);
+      std::stringstream ss(line);
+      std::string first;
+      if (!(ss >> first))
+      {
+        continue;
+      }
+      if (first == "relative")
+      {
+        relative = true;
+        continue;
+      }
+      TFPoint p;
+      p.S = ParseNumber("--tf", first);
+      if (!(ss >> p.R >> p.G >> p.B >> p.A))
+      {
+        throw InputError("--tf '" + spec + "' line " + std::to_string(lineNumber) + ": expected 'scalar r g b opacity'");
+      }
+      points.push_back(p);
+    }
+    if (points.empty())
+    {
+      throw InputError("--tf '" + spec + "' has no points");
+    }
+    for (const TFPoint& p : points)
+    {
+      const double s = relative ? at(p.S) : p.S;
+      color->AddRGBPoint(s, p.R, p.G, p.B);
+      opacity->AddPoint(s, p.A);
+    }
+  }
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+}
+
+/// Camera looking at the mesh's bounding sphere, then turned by azimuth and elevation.
+void SetUpCamera(const double bounds[6], const Options& o, vtkCamera* camera)
+{
+  double center[3], radius = 0.0;
+  for (int c = 0; c < 3; ++c)
+  {
+    center[c] = 0.5 * (bounds[2 * c] + bounds[2 * c + 1]);
+    const double half = 0.5 * (bounds[2 * c + 1] - bounds[2 * c]);
+    radius += half * half;
+  }
+  radius = std::max(std::sqrt(radius), 1e-30);
+  const double angle = 30.0;
+  const double distance = radius / std::sin(vtkMath::RadiansFromDegrees(angle) / 2.0);
+  camera->SetViewAngle(angle);
+  camera->SetFocalPoint(center);
+  camera->SetPosition(center[0], center[1] - distance, center[2]);
+  camera->SetViewUp(0.0, 0.0, 1.0);
+  camera->Azimuth(o.Azimuth);
+  camera->Elevation(o.Elevation);
+  camera->OrthogonalizeViewUp();
+  camera->Zoom(o.Zoom);
+  camera->SetClippingRange(std::max(distance - 1.01 * radius, 1e-3 * distance), distance + 1.01 * radius);
+}
+
+struct RenderResult
+{
+  vtkSmartPointer<vtkImageData> Image; // premultiplied float RGBA
+  double FirstFrame = 0.0;
+  double TimePerFrame = 0.0;
+};
+
+RenderResult RenderReference(vtkUnstructuredGrid* grid, vtkDataArray* array, int association,
+  vtkVolumeProperty* property, vtkCamera* camera, const Options& o)
+{
+  vtkNew<vtkHexahedralReferenceRenderer> renderer;
+  renderer->SetInputData(grid);
+  renderer->SetInputArrayToProcess(0, 0, 0, association, array->GetName());
+  renderer->SetVolumeProperty(property);
+  renderer->SetCamera(camera);
+  renderer->SetImageSize(o.Width, o.Height);
+  renderer->SetErrorTolerance(o.Tolerance);
+  renderer->SetNumberOfThreads(o.Threads);
+  const double start = vtkTimerLog::GetUniversalTime();
+  renderer->Update();
+  RenderResult result;
+  result.FirstFrame = vtkTimerLog::GetUniversalTime() - start;
+  result.TimePerFrame = renderer->GetLastRenderTime();
+  result.Image = renderer->GetOutput();
+  return result;
+}
+
+std::string JsonString(const std::string& s)
+{
+  std::string out = "\"";
+  for (char c : s)
+  {
+    if (c == '"' || c == '\\')
+    {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+}
+
+int main(int argc, char* argv[])
+{
+  vtkNew<OneLineOutputWindow> messages;
+  vtkOutputWindow::SetInstance(messages);
+  Options o;
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+  vtkDataArray* array = nullptr;
+  int association = 0;
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkCamera> camera;
+  try
+  {
+    bool help = false;
+    o = ParseArguments(argc, argv, help);
+    if (help)
+    {
+      PrintHelp();
+      return 0;
+    }
+    grid = LoadMesh(o.Input, messages);
+    SelectArray(grid, o.Array, array, association);
+    if (!array->GetName())
+    {
+      array->SetName("Scalars");
+    }
+    double range[2];
+    ArrayRange(array, range);
+    BuildTransferFunction(o.TransferFunction, range, property);
+    double bounds[6];
+    grid->GetBounds(bounds);
+    double diagonal = std::sqrt(std::pow(bounds[1] - bounds[0], 2) +
+      std::pow(bounds[3] - bounds[2], 2) + std::pow(bounds[5] - bounds[4], 2));
+    diagonal = diagonal > 0.0 ? diagonal : 1.0;
+    property->SetScalarOpacityUnitDistance(o.UnitDistance > 0
+        ? o.UnitDistance
+        : diagonal / std::cbrt(static_cast<double>(std::max<vtkIdType>(grid->GetNumberOfCells(), 1))));
+    property->SetInterpolationTypeToLinear();
+    SetUpCamera(bounds, o, camera);
+  }
+  catch (const InputError& e)
+  {
+    std::cerr << "hexvolume-render: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  RenderResult result;
+  if (o.Method == "reference")
+  {
+    result = RenderReference(grid, array, association, property, camera, o);
+  }
+  const std::string renderError = messages->TakeError();
+  if (!renderError.empty() || !result.Image)
+  {
+    std::cerr << "hexvolume-render: rendering failed: " << (renderError.empty() ? "no image" : renderError) << "\n";
+    // Bad data (no hexahedra, a wrong array) is an input error; anything else a failure.
+    return renderError.find("no hexahedron") != std::string::npos ||
+        renderError.find("tuples") != std::string::npos
+      ? kExitBadInput
+      : kExitRenderFailed;
+  }
+
+  vtkNew<vtkPremultipliedOverBackground> over;
+  over->SetInputData(result.Image);
+  over->SetBackground(o.Background);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputConnection(over->GetOutputPort());
+  writer->SetFileName(o.Output.c_str());
+  writer->Write();
+  const std::string writeError = messages->TakeError();
+  if (!writeError.empty() || writer->GetErrorCode() != 0)
+  {
+    std::cerr << "hexvolume-render: cannot write '" << o.Output << "': "
+              << (writeError.empty() ? "write error" : writeError) << "\n";
+    return kExitBadInput;
+  }
+
+  if (o.Json)
+  {
+    std::cout << "{\"method\": " << JsonString(o.Method) << ", \"input\": "
+              << JsonString(o.Input.empty() ? "(built-in test mesh)" : o.Input)
+              << ", \"array\": " << JsonString(array->GetName()) << ", \"cells\": " << grid->GetNumberOfCells()
+              << ", \"width\": " << o.Width << ", \"height\": " << o.Height
+              << ", \"first_frame_s\": " << result.FirstFrame
+              << ", \"time_per_frame_s\": " << result.TimePerFrame << ", \"output\": " << JsonString(o.Output)
+              << "}\n";
+  }
+  else
+  {
+    std::cout << o.Method << ": " << o.Width << "x" << o.Height << ", " << grid->GetNumberOfCells()
+              << " cells, " << result.TimePerFrame << " s per frame -> " << o.Output << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,711 @@
+/**
+ * @file   vtkHexVolumeNumerics.h
+ * @brief  Ray-segment numerics shared by every HexVolume method.
+ *
+ * One formula, one place: these templates are instantiated in double by the CPU
+ * code and in float by the tests that stand in for the GPU, and the GLSL in
+ * Rendering/glsl implements the same functions, with the same names, taking the
+ * same steps in the same order. GLM is used so that the C++ reads like the shader.
+ *
+ * Conventions (../shared/reference/BRIEF.md):
+ * - Hexahedron corners in VTK order; parametric corner i has coordinates
+ *   kCornerParametric[i] (0=(0,0,0), 1=(1,0,0), 2=(1,1,0), 3=(0,1,0), 4..7 at t=1).
+ * - Optical model: emission-absorption; extinction tau(s) and colour kappa(s) are
+ *   piecewise linear in the scalar s (vtkLinearizedTransferFunction). A segment of
+ *   length L contributes C = int kappa tau exp(-int tau) dt and A = 1 - exp(-int tau),
+ *   composited front to back.
+ * - A ray segment through a cell runs over lambda in [0,1]; its scalar is the cubic
+ *   f(lambda) of the trilinear field along the straight line between the entry and
+ *   exit parametric coordinates (exact for parallelepipeds).
+ */
+#ifndef vtkHexVolumeNumerics_h
+#define vtkHexVolumeNumerics_h
+
+#include "HexVolumeModule.h" // For export macro
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+namespace vtkHexVolumeNumerics
+{
+template <typename T>
+using Vec3 = glm::vec<3, T, glm::defaultp>;
+template <typename T>
+using Mat3 = glm::mat<3, 3, T, glm::defaultp>;
+
+/// Parametric coordinates of the eight hexahedron corners, VTK order.
+extern HEXVOLUME_EXPORT const int kCornerParametric[8][3];
+/// The six faces of a hexahedron as corner indices in VTK's order; each is cyclic
+/// with the outward normal by the right-hand rule for a positively oriented cell.
+extern HEXVOLUME_EXPORT const int kHexFaces[6][4];
+
+//------------------------------------------------------------------------------
+// Trilinear interpolation
+//------------------------------------------------------------------------------
+
+/**
+ * Monomial coefficients of the trilinear interpolant of corner values f[8]:
+ * F(r,s,t) = a0 + a1 r + a2 s + a3 t + a4 rs + a5 rt + a6 st + a7 rst.
+ * V is a scalar or a Vec3 (for the geometric map X(r,s,t)).
+ */
+template <typename V>
+inline void TrilinearCoefficients(const V f[8], V a[8])
+{
+  a[0] = f[0];
+  a[1] = f[1] - f[0];
+  a[2] = f[3] - f[0];
+  a[3] = f[4] - f[0];
+  a[4] = f[2] - f[1] - f[3] + f[0];
+  a[5] = f[5] - f[1] - f[4] + f[0];
+  a[6] = f[7] - f[3] - f[4] + f[0];
+  a[7] = f[6] - f[2] - f[5] - f[7] + f[1] + f[3] + f[4] - f[0];
+}
+
+template <typename V, typename T>
+inline V EvaluateTrilinear(const V a[8], const Vec3<T>& p)
+{
+  return a[0] + a[1] * p.x + a[2] * p.y + a[3] * p.z + a[4] * (p.x * p.y) +
+    a[5] * (p.x * p.z) + a[6] * (p.y * p.z) + a[7] * (p.x * p.y * p.z);
+}
+
+/// Gradient of a scalar trilinear interpolant with respect to (r,s,t).
+template <typename T>
+inline Vec3<T> TrilinearGradient(const T a[8], const Vec3<T>& p)
+{
+  return Vec3<T>(a[1] + a[4] * p.y + a[5] * p.z + a[7] * p.y * p.z,
+    a[2] + a[4] * p.x + a[6] * p.z + a[7] * p.x * p.z,
+    a[3] + a[5] * p.x + a[6] * p.y + a[7] * p.x * p.y);
+}
+
+/// Jacobian dX/d(r,s,t) of the geometric map; column j is dX/dp_j.
+template <typename T>
+inline Mat3<T> TrilinearJacobian(const Vec3<T> a[8], const Vec3<T>& p)
+{
+  return Mat3<T>(a[1] + a[4] * p.y + a[5] * p.z + a[7] * (p.y * p.z),
+    a[2] + a[4] * p.x + a[6] * p.z + a[7] * (p.x * p.z),
+    a[3] + a[5] * p.x + a[6] * p.y + a[7] * (p.x * p.y));
+}
+
+/**
+ * Invert the geometric map: find p with X(p) = x by Newton's method from `guess`.
+ * Returns true when the update fell below `tolerance` (in parametric units) within
+ * `maxIterations`; p holds the last iterate either way. A singular Jacobian (a
+ * degenerate cell) stops the iteration and returns false.
+ */
+template <typename T>
+inline bool InvertTrilinear(const Vec3<T> a[8], const Vec3<T>& x, const Vec3<T>& guess,
+  int maxIterations, T tolerance, Vec3<T>& p)
+{
+  p = guess;
+  for (int it = 0; it < maxIterations; ++it)
+  {
+    const Vec3<T> residual = EvaluateTrilinear(a, p) - x;
+    const Mat3<T> jacobian = TrilinearJacobian(a, p);
+    const T det = glm::determinant(jacobian);
+    if (!(std::abs(det) > T(0)) || !std::isfinite(det))
+    {
+      return false;
+    }
+    const Vec3<T> step = glm::inverse(jacobian) * residual;
+    p -= step;
+    if (std::max(std::abs(step.x), std::max(std::abs(step.y), std::abs(step.z))) <= tolerance)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+// The cubic along a segment (linear-parametric approximation)
+//------------------------------------------------------------------------------
+
+/**
+ * Coefficients c0..c3 of f(lambda) = F(p0 + lambda dp), the trilinear field a[8]
+ * along the straight parametric segment from p0 (lambda = 0) to p0 + dp (lambda = 1).
+ */
+template <typename T>
+inline void CubicAlongSegment(const T a[8], const Vec3<T>& p0, const Vec3<T>& dp, T c[4])
+{
+  const T r = p0.x, s = p0.y, t = p0.z;
+  const T dr = dp.x, ds = dp.y, dt = dp.z;
+  c[0] = EvaluateTrilinear(a, p0);
+  c[1] = a[1] * dr + a[2] * ds + a[3] * dt + a[4] * (r * ds + s * dr) + a[5] * (r * dt + t * dr) +
+    a[6] * (s * dt + t * ds) + a[7] * (dr * s * t + r * ds * t + r * s * dt);
+  c[2] = a[4] * (dr * ds) + a[5] * (dr * dt) + a[6] * (ds * dt) +
+    a[7] * (r * ds * dt + dr * s * dt + dr * ds * t);
+  c[3] = a[7] * (dr * ds * dt);
+}
+
+template <typename T>
+inline T EvaluateCubic(const T c[4], T lambda)
+{
+  return ((c[3] * lambda + c[2]) * lambda + c[1]) * lambda + c[0];
+}
+
+template <typename T>
+inline T EvaluateCubicDerivative(const T c[4], T lambda)
+{
+  return (T(3) * c[3] * lambda + T(2) * c[2]) * lambda + c[1];
+}
+
+/// Coefficients of the same cubic in the local variable x = lambda - lambda0.
+template <typename T>
+inline void ShiftCubic(const T c[4], T lambda0, T g[4])
+{
+  g[0] = EvaluateCubic(c, lambda0);
+  g[1] = EvaluateCubicDerivative(c, lambda0);
+  g[2] = c[2] + T(3) * c[3] * lambda0;
+  g[3] = c[3];
+}
+
+/**
+ * Real roots of A x^2 + B x + C = 0 without cancellation (the root of larger
+ * magnitude from q = -(B + sign(B) sqrt(B^2 - 4AC)) / 2, the other as C / q).
+ * Handles A = 0 (linear) and a leading coefficient near zero (the spurious huge
+ * root is returned and the caller filters by interval). Returns the count, roots sorted.
+ */
+template <typename T>
+inline int SolveQuadratic(T A, T B, T C, T roots[2])
+{
+  if (A == T(0))
+  {
+    if (B == T(0))
+    {
+      return 0;
+    }
+    roots[0] = -C / B;
+    return 1;
+  }
+  const T disc = B * B - T(4) * A * C;
+  if (disc < T(0))
+  {
+    return 0;
+  }
+  const T sq = std::sqrt(disc);
+  const T q = T(-0.5) * (B + (B >= T(0) ? sq : -sq));
+  if (q == T(0))
+  {
+    // B = 0 and disc = 0, hence C = 0: a double root at 0.
+    roots[0] = T(0);
+    return 1;
+  }
+  T x0 = q / A;
+  T x1 = C / q;
+  if (x0 > x1)
+  {
+    std::swap(x0, x1);
+  }
+  roots[0] = x0;
+  roots[1] = x1;
+  return x0 == x1 ? 1 : 2;
+}
+
+/**
+ * Critical points of the cubic strictly inside (0,1), sorted and distinct.
+ * Splitting there leaves monotone pieces.
+ */
+template <typename T>
+inline int CubicCriticalPoints(const T c[4], T critical[2])
+{
+  T roots[2];
+  const int n = SolveQuadratic(T(3) * c[3], T(2) * c[2], c[1], roots);
+  int count = 0;
+  for (int i = 0; i < n; ++i)
+  {
+    if (roots[i] > T(0) && roots[i] < T(1) && (count == 0 || roots[i] > critical[count - 1]))
+    {
+      critical[count++] = roots[i];
+    }
+  }
+  return count;
+}
+
+/// Iteration bound of FindCubicCrossing: bisection alone then reaches the resolution of T.
+template <typename T>
+constexpr int CrossingIterations()
+{
+  return std::numeric_limits<T>::digits + 2;
+}
+
+/**
+ * The lambda in [lo, hi] where the cubic, monotone there, takes `value`
+ * (fLo = f(lo), fHi = f(hi), value strictly between them). Bracketed Newton: a
+ * Newton step that leaves the bracket, or a zero derivative, falls back to bisection;
+ * the loop has a fixed bound (CrossingIterations) and stops early once the bracket
+ * cannot shrink. The result always lies in [lo, hi].
+ */
+template <typename T>
+inline T FindCubicCrossing(const T c[4], T lo, T hi, T fLo, T fHi, T value)
+{
+  const bool increasing = fHi > fLo;
+  // Secant guess: exact for a linear field.
+  T x = lo + (hi - lo) * ((value - fLo) / (fHi - fLo));
+  x = std::min(std::max(x, lo), hi);
+  for (int it = 0; it < CrossingIterations<T>(); ++it)
+  {
+    const T g = EvaluateCubic(c, x) - value;
+    if (g == T(0))
+    {
+      return x;
+    }
+    if ((g < T(0)) == increasing)
+    {
+      lo = x;
+    }
+    else
+    {
+      hi = x;
+    }
+    const T mid = T(0.5) * (lo + hi);
+    if (!(mid > lo && mid < hi))
+    {
+      break; // the bracket is as small as T allows
+    }
+    const T slope = EvaluateCubicDerivative(c, x);
+    const T newton = slope != T(0) ? x - g / slope : mid;
+    x = (newton > lo && newton < hi) ? newton : mid;
+  }
+  return x;
+}
+
+//------------------------------------------------------------------------------
+// Transfer function: nodes (s_i, kappa_i RGB, tau_i), linear between nodes
+//------------------------------------------------------------------------------
+
+/**
+ * A non-owning view of a piecewise-linear transfer function with n nodes sorted
+ * by scalar (coincident scalars allowed: a step). Interval k in [-1, n-1] is the
+ * scalar range [s_k, s_k+1]; k = -1 and k = n-1 are the constant extensions below
+ * the first and above the last node. Every method samples the same table.
+ */
+template <typename T>
+struct TransferFunctionView
+{
+  int NumberOfNodes = 0;
+  const T* Scalars = nullptr;    // n
+  const T* Colors = nullptr;     // 3n, kappa (emitted colour, RGB)
+  const T* Extinctions = nullptr; // n, tau (per unit length)
+};
+
+/// Interval of the piece that starts at `s` and moves up (increasing) or down.
+template <typename T>
+inline int IntervalStartingAt(const TransferFunctionView<T>& tf, T s, bool increasing)
+{
+  const T* begin = tf.Scalars;
+  const T* end = tf.Scalars + tf.NumberOfNodes;
+  const T* it = increasing ? std::upper_bound(begin, end, s) : std::lower_bound(begin, end, s);
+  return static_cast<int>(it - begin) - 1;
+}
+
+/// Linear colour and extinction of interval k: value = base + slope * (s - sBase).
+template <typename T>
+struct IntervalLinear
+{
+  T ScalarBase = T(0);
+  Vec3<T> KappaBase = Vec3<T>(T(0));
+  Vec3<T> KappaSlope = Vec3<T>(T(0));
+  T TauBase = T(0);
+  T TauSlope = T(0);
+
+  T Tau(T s) const { return TauBase + TauSlope * (s - ScalarBase); }
+  Vec3<T> Kappa(T s) const { return KappaBase + KappaSlope * (s - ScalarBase); }
+};
+
+template <typename T>
+inline IntervalLinear<T> IntervalFunctions(const TransferFunctionView<T>& tf, int k)
+{
+  IntervalLinear<T> f;
+  const int n = tf.NumberOfNodes;
+  if (n == 0)
+  {
+    return f;
+  }
+  const int i0 = std::min(std::max(k, 0), n - 1);
+  f.ScalarBase = tf.Scalars[i0];
+  f.KappaBase = Vec3<T>(tf.Colors[3 * i0], tf.Colors[3 * i0 + 1], tf.Colors[3 * i0 + 2]);
+  f.TauBase = tf.Extinctions[i0];
+  if (k >= 0 && k < n - 1)
+  {
+    const T ds = tf.Scalars[k + 1] - tf.Scalars[k];
+    if (ds > T(0))
+    {
+      const Vec3<T> kappaNext(tf.Colors[3 * k + 3], tf.Colors[3 * k + 4], tf.Colors[3 * k + 5]);
+      f.KappaSlope = (kappaNext - f.KappaBase) / ds;
+      f.TauSlope = (tf.Extinctions[k + 1] - f.TauBase) / ds;
+    }
+  }
+  return f;
+}
+
+/// Evaluate the transfer function at s (right-continuous at steps).
+template <typename T>
+inline void EvaluateTransferFunction(const TransferFunctionView<T>& tf, T s, Vec3<T>& kappa, T& tau)
+{
+  const IntervalLinear<T> f = IntervalFunctions(tf, IntervalStartingAt(tf, s, true));
+  kappa = f.Kappa(s);
+  tau = std::max(f.Tau(s), T(0));
+}
+
+//------------------------------------------------------------------------------
+// Integration of one piece (f monotone, one transfer-function interval)
+//------------------------------------------------------------------------------
+
+/// Colour (premultiplied RGB) and transmittance of a ray piece.
+template <typename T>
+struct PieceResult
+{
+  Vec3<T> Color = Vec3<T>(T(0));
+  T Transmittance = T(1);
+};
+
+/// Front-to-back compositing: what lies behind is seen through the front's transmittance.
+template <typename T>
+inline void CompositeFrontToBack(PieceResult<T>& front, const PieceResult<T>& back)
+{
+  front.Color += front.Transmittance * back.Color;
+  front.Transmittance *= back.Transmittance;
+}
+
+/// Gauss-Legendre rule on [-1,1] (generated by Newton on P_n, not typed in).
+struct HEXVOLUME_EXPORT GaussLegendreRule
+{
+  std::vector<double> Nodes;
+  std::vector<double> Weights;
+  explicit GaussLegendreRule(int n);
+};
+
+/// Cached rules for n = 1..kMaxQuadratureOrder.
+constexpr int kMaxQuadratureOrder = 16;
+HEXVOLUME_EXPORT const GaussLegendreRule& GetGaussLegendreRule(int n);
+
+/**
+ * Quadrature integration of a piece (thesis method): lambda in [la, lb] of a segment
+ * of world length L, scalar f = cubic c, transfer-function interval `tfi`. tau(f(lambda))
+ * is a cubic in lambda, so the optical depth is an exact quartic; the colour integral
+ * uses the n-point Gauss-Legendre rule (`nodes`, `weights` on [-1,1]).
+ */
+template <typename T>
+inline PieceResult<T> IntegratePieceQuadrature(const T c[4], T la, T lb, T L,
+  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights)
+{
+  PieceResult<T> result;
+  const T h = lb - la;
+  if (!(h > T(0)))
+  {
+    return result;
+  }
+  T g[4];
+  ShiftCubic(c, la, g);
+  // tau along the piece in x = lambda - la: e0 + e1 x + e2 x^2 + e3 x^3 (times L for depth).
+  const T e0 = tfi.TauBase + tfi.TauSlope * (g[0] - tfi.ScalarBase);
+  const T e1 = tfi.TauSlope * g[1];
+  const T e2 = tfi.TauSlope * g[2];
+  const T e3 = tfi.TauSlope * g[3];
+  const T depth = L * h * (e0 + h * (e1 / T(2) + h * (e2 / T(3) + h * e3 / T(4))));
+  result.Transmittance = std::exp(-std::max(depth, T(0)));
+  if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
+  {
+    return result; // zero extinction: no emission, no quadrature
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    const T x = T(0.5) * h * (nodes[i] + T(1));
+    const T s = EvaluateCubic(g, x);
+    const T tau = std::max(e0 + x * (e1 + x * (e2 + x * e3)), T(0));
+    const T depthToX = L * x * (e0 + x * (e1 / T(2) + x * (e2 / T(3) + x * e3 / T(4))));
+    result.Color += (T(0.5) * h * L * weights[i] * tau * std::exp(-std::max(depthToX, T(0)))) *
+      tfi.Kappa(s);
+  }
+  return result;
+}
+
+/**
+ * Partial pre-integration (Moreland & Angel 2004) of a piece of length D whose
+ * extinction and colour vary linearly from front (f) to back (b); psi is
+ * int_0^1 exp(-tauF D x - (tauB - tauF) D x^2 / 2) dx (exact or from the table).
+ */
+template <typename T>
+inline PieceResult<T> PartialPreIntegration(
+  const Vec3<T>& kappaF, const Vec3<T>& kappaB, T tauF, T tauB, T D, T psi)
+{
+  PieceResult<T> result;
+  const T zeta = std::exp(-D * (tauF + tauB) * T(0.5));
+  result.Color = kappaF * (T(1) - psi) + kappaB * (psi - zeta);
+  result.Transmittance = zeta;
+  return result;
+}
+
+/**
+ * psi(a, b) = int_0^1 exp(-a x - (b - a) x^2 / 2) dx for a = tauF D >= 0, b = tauB D >= 0,
+ * to about 1e-13 (adaptive Gauss-Legendre); +inf arguments give the limit 0.
+ */
+HEXVOLUME_EXPORT double ExactPsi(double tauFrontTimesD, double tauBackTimesD);
+
+/**
+ * Table coordinate of tau D in [0, inf): u = 1 - 1/sqrt(1 + tau D) in [0, 1), i.e.
+ * gamma = tau D / (1 + tau D) (appendix B) sampled at gamma = 1 - (1 - u)^2, which is
+ * denser towards gamma = 1: there psi behaves like sqrt(1 - gamma_back), which a
+ * uniform gamma grid interpolates badly (errors near 1e-2), and like (1 - u) in u.
+ */
+template <typename T>
+inline T PsiTableCoordinate(T tauD)
+{
+  return T(1) - T(1) / std::sqrt(T(1) + tauD);
+}
+
+/// tau D of table coordinate u (inverse of PsiTableCoordinate; u = 1 is infinity).
+inline double PsiTableTauD(double u)
+{
+  return u >= 1.0 ? std::numeric_limits<double>::infinity() : 1.0 / ((1.0 - u) * (1.0 - u)) - 1.0;
+}
+
+/**
+ * Bilinear lookup in a psi table of size x size entries sampled at u = i/(size-1)
+ * (row index = back, column = front), with the lookup done by hand so that it takes
+ * the same steps on the CPU and in the shader (no hardware filtering precision).
+ */
+template <typename T>
+inline T LookupPsi(const float* table, int size, T tauFrontTimesD, T tauBackTimesD)
+{
+  const T scale = T(size - 1);
+  const T gf = PsiTableCoordinate(std::max(tauFrontTimesD, T(0))) * scale;
+  const T gb = PsiTableCoordinate(std::max(tauBackTimesD, T(0))) * scale;
+  const int i0 = std::min(static_cast<int>(gf), size - 2);
+  const int j0 = std::min(static_cast<int>(gb), size - 2);
+  const T u = gf - T(i0);
+  const T v = gb - T(j0);
+  const T p00 = T(table[j0 * size + i0]);
+  const T p10 = T(table[j0 * size + i0 + 1]);
+  const T p01 = T(table[(j0 + 1) * size + i0]);
+  const T p11 = T(table[(j0 + 1) * size + i0 + 1]);
+  return (T(1) - v) * ((T(1) - u) * p00 + u * p10) + v * ((T(1) - u) * p01 + u * p11);
+}
+
+//------------------------------------------------------------------------------
+// Splitting a segment and integrating it piece by piece
+//------------------------------------------------------------------------------
+
+enum class IntegrationMethod
+{
+  Quadrature = 0,
+  AdaptiveLinear = 1
+};
+
+/// What IntegrateSegment needs besides the cubic: how to integrate a piece.
+template <typename T>
+struct SegmentIntegrator
+{
+  IntegrationMethod Method = IntegrationMethod::Quadrature;
+  int QuadratureOrder = 4;
+  const T* Nodes = nullptr;   // Gauss-Legendre nodes on [-1,1], QuadratureOrder of them
+  const T* Weights = nullptr;
+  const float* PsiTable = nullptr; // AdaptiveLinear with a table; nullptr: exact psi
+  int PsiTableSize = 0;
+};
+
+template <typename T>
+inline PieceResult<T> IntegratePiece(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
+  const SegmentIntegrator<T>& integrator)
+{
+  if (integrator.Method == IntegrationMethod::Quadrature)
+  {
+    return IntegratePieceQuadrature(
+      c, la, lb, L, tfi, integrator.QuadratureOrder, integrator.Nodes, integrator.Weights);
+  }
+  // Adaptive linear: f is taken linear between the split points.
+  const T sF = EvaluateCubic(c, la);
+  const T sB = EvaluateCubic(c, lb);
+  const T tauF = std::max(tfi.Tau(sF), T(0));
+  const T tauB = std::max(tfi.Tau(sB), T(0));
+  const T D = L * (lb - la);
+  if (tauF == T(0) && tauB == T(0))
+  {
+    return PieceResult<T>();
+  }
+  const T psi = integrator.PsiTable
+    ? LookupPsi(integrator.PsiTable, integrator.PsiTableSize, tauF * D, tauB * D)
+    : T(ExactPsi(double(tauF * D), double(tauB * D)));
+  return PartialPreIntegration(tfi.Kappa(sF), tfi.Kappa(sB), tauF, tauB, D, psi);
+}
+
+/**
+ * Visit the pieces of one monotone part [la, lb] of the cubic: walk the
+ * transfer-function nodes crossed between f(la) and f(lb) in ray order and call
+ * visit(start, end, k) for each piece, k being its transfer-function interval.
+ * Coincident nodes (steps) give zero-length pieces, which are visited too.
+ */
+template <typename T, typename Visitor>
+inline void ForEachMonotonePiece(
+  const T c[4], T la, T lb, const TransferFunctionView<T>& tf, Visitor&& visit)
+{
+  const T fa = EvaluateCubic(c, la);
+  const T fb = EvaluateCubic(c, lb);
+  const bool increasing = fb >= fa;
+  int k = IntervalStartingAt(tf, fa, increasing);
+  T start = la;
+  if (increasing)
+  {
+    // Nodes k+1, k+2, ... with f(la) < node < f(lb), in increasing order (node > f(la)
+    // by the choice of k).
+    while (k + 1 < tf.NumberOfNodes && tf.Scalars[k + 1] < fb)
+    {
+      const T cross = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, tf.Scalars[k + 1]));
+      visit(start, cross, k);
+      start = cross;
+      ++k;
+    }
+  }
+  else
+  {
+    // Nodes k, k-1, ... with f(lb) < node < f(la), in decreasing order.
+    while (k >= 0 && tf.Scalars[k] > fb)
+    {
+      const T cross = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, tf.Scalars[k]));
+      visit(start, cross, k);
+      start = cross;
+      --k;
+    }
+  }
+  visit(start, lb, k);
+}
+
+/**
+ * Visit the pieces of a whole cell segment (lambda in [0,1]) in ray order: split at
+ * the critical points of the cubic (monotone parts), then at every transfer-function
+ * node crossed.
+ */
+template <typename T, typename Visitor>
+inline void ForEachPiece(const T c[4], const TransferFunctionView<T>& tf, Visitor&& visit)
+{
+  T critical[2];
+  const int nc = CubicCriticalPoints(c, critical);
+  T start = T(0);
+  for (int i = 0; i <= nc; ++i)
+  {
+    const T end = i < nc ? critical[i] : T(1);
+    ForEachMonotonePiece(c, start, end, tf, visit);
+    start = end;
+  }
+}
+
+/**
+ * Integrate a whole cell segment of world length L whose scalar is the cubic c over
+ * lambda in [0,1], piece by piece (ForEachPiece), with the chosen method. The GLSL
+ * IntegrateSegment runs the same loops inline.
+ */
+template <typename T>
+inline PieceResult<T> IntegrateSegment(
+  const T c[4], T L, const TransferFunctionView<T>& tf, const SegmentIntegrator<T>& integrator)
+{
+  PieceResult<T> acc;
+  if (tf.NumberOfNodes == 0 || !(L > T(0)))
+  {
+    return acc;
+  }
+  ForEachPiece(c, tf, [&](T la, T lb, int k) {
+    CompositeFrontToBack(acc, IntegratePiece(c, la, lb, L, IntervalFunctions(tf, k), integrator));
+  });
+  return acc;
+}
+
+//------------------------------------------------------------------------------
+// Ray / bilinear patch intersection
+//------------------------------------------------------------------------------
+
+/// A ray hit on a bilinear patch: ray parameter t and patch coordinates (u, v).
+template <typename T>
+struct PatchHit
+{
+  T t;
+  T u;
+  T v;
+};
+
+/**
+ * Intersections of the line o + t d (all t) with the bilinear patch
+ * P(u,v) = (1-u)(1-v) q00 + u(1-v) q10 + (1-u)v q01 + uv q11, u, v in [0,1]
+ * (widened by `slack` so that rays through shared edges are not lost to roundoff).
+ * Reshetov's formulation ("Cool Patches", Ray Tracing Gems, 2019): the coplanarity of
+ * the ray with the patch's u-isoline is a quadratic in u, solved without cancellation;
+ * then t and v follow from the closest points of two lines. Robust for planar patches
+ * (the quadratic degenerates to linear) and strongly twisted ones. Returns 0, 1 or 2
+ * hits, sorted by t.
+ */
+template <typename T>
+inline int IntersectRayBilinearPatch(const Vec3<T>& o, const Vec3<T>& d, const Vec3<T>& q00,
+  const Vec3<T>& q10, const Vec3<T>& q11, const Vec3<T>& q01, T slack, PatchHit<T> hits[2])
+{
+  const Vec3<T> e10 = q10 - q00;
+  const Vec3<T> e11 = q11 - q10;
+  const Vec3<T> e00 = q01 - q00;
+  const Vec3<T> qn = glm::cross(e10, q01 - q11);
+  const Vec3<T> p00 = q00 - o;
+  const Vec3<T> p10 = q10 - o;
+  // Coplanarity of the ray with the isoline u: a + b u + c u^2 = 0.
+  const T a = glm::dot(glm::cross(p00, d), e00);
+  const T c = glm::dot(qn, d);
+  const T b = glm::dot(glm::cross(p10, d), e11) - a - c;
+  T roots[2];
+  const int nroots = SolveQuadratic(c, b, a, roots);
+  int count = 0;
+  for (int i = 0; i < nroots; ++i)
+  {
+    const T u = roots[i];
+    if (!(u >= -slack && u <= T(1) + slack))
+    {
+      continue;
+    }
+    const Vec3<T> pa = p00 + u * e10;                 // isoline start, relative to o
+    const Vec3<T> pb = e00 + u * (e11 - e00);         // isoline direction
+    const Vec3<T> n = glm::cross(d, pb);
+    const T det = glm::dot(n, n);
+    if (!(det > T(0)))
+    {
+      continue; // ray parallel to the isoline
+    }
+    const Vec3<T> m = glm::cross(n, pa);
+    const T v = glm::dot(m, d) / det;
+    if (!(v >= -slack && v <= T(1) + slack))
+    {
+      continue;
+    }
+    hits[count].t = glm::dot(m, pb) / det;
+    hits[count].u = std::min(std::max(u, T(0)), T(1));
+    hits[count].v = std::min(std::max(v, T(0)), T(1));
+    ++count;
+  }
+  if (count == 2 && hits[1].t < hits[0].t)
+  {
+    std::swap(hits[0], hits[1]);
+  }
+  return count;
+}
+
+/// Point of the bilinear patch at (u, v).
+template <typename T>
+inline Vec3<T> BilinearPatchPoint(const Vec3<T>& q00, const Vec3<T>& q10, const Vec3<T>& q11,
+  const Vec3<T>& q01, T u, T v)
+{
+  return (T(1) - v) * ((T(1) - u) * q00 + u * q10) + v * ((T(1) - u) * q01 + u * q11);
+}
+
+/// Unnormalised normal dP/du x dP/dv of the bilinear patch at (u, v).
+template <typename T>
+inline Vec3<T> BilinearPatchNormal(const Vec3<T>& q00, const Vec3<T>& q10, const Vec3<T>& q11,
+  const Vec3<T>& q01, T u, T v)
+{
+  const Vec3<T> du = (T(1) - v) * (q10 - q00) + v * (q11 - q01);
+  const Vec3<T> dv = (T(1) - u) * (q01 - q00) + u * (q11 - q10);
+  return glm::cross(du, dv);
+}
+
+} // namespace vtkHexVolumeNumerics
+
+#endif
+// VTK-HeaderTest-Exclude: vtkHexVolumeNumerics.h

@@ -1,0 +1,294 @@
+#include "vtkHexahedralMesh.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellType.h"
+#include "vtkDataArray.h"
+#include "vtkDataObject.h"
+#include "vtkHexVolumeNumerics.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <cmath>
+
+vtkStandardNewMacro(vtkHexahedralMesh);
+
+namespace hvn = vtkHexVolumeNumerics;
+
+vtkHexahedralMesh::vtkHexahedralMesh() = default;
+vtkHexahedralMesh::~vtkHexahedralMesh() = default;
+
+namespace
+{
+// Orientation of a cell from its Jacobian at the centre, relative to its size.
+signed char CellOrientation(const double* points, const vtkIdType ids[8])
+{
+  hvn::Vec3<double> x[8], a[8];
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (int i = 0; i < 8; ++i)
+  {
+    const double* p = points + 3 * ids[i];
+    x[i] = hvn::Vec3<double>(p[0], p[1], p[2]);
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::min(lo[c], p[c]);
+      hi[c] = std::max(hi[c], p[c]);
+    }
+  }
+  hvn::TrilinearCoefficients(x, a);
+  const double det = glm::determinant(hvn::TrilinearJacobian(a, hvn::Vec3<double>(0.5)));
+  const double size = std::max(hi[0] - lo[0], std::max(hi[1] - lo[1], hi[2] - lo[2]));
+  if (!(std::abs(det) > 1e-12 * size * size * size))
+  {
+    return 0;
+  }
+  return det > 0 ? 1 : -1;
+}
+
+struct FaceKey
+{
+  std::array<vtkIdType, 4> Ids;
+  vtkIdType CellFace; // cell * 6 + face
+  bool operator<(const FaceKey& o) const
+  {
+    return this->Ids != o.Ids ? this->Ids < o.Ids : this->CellFace < o.CellFace;
+  }
+};
+}
+
+void vtkHexahedralMesh::CanonicalFace(const vtkIdType ids[4], std::array<int, 4>& order, bool& reversed)
+{
+  int first = 0;
+  for (int k = 1; k < 4; ++k)
+  {
+    if (ids[k] < ids[first])
+    {
+      first = k;
+    }
+  }
+  // Towards the smaller neighbour; ties (collapsed faces) keep the cell's direction.
+  reversed = ids[(first + 3) % 4] < ids[(first + 1) % 4];
+  for (int k = 0; k < 4; ++k)
+  {
+    order[k] = reversed ? (first - k + 4) % 4 : (first + k) % 4;
+  }
+}
+
+bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
+{
+  this->Points.clear();
+  this->CellPoints.clear();
+  this->FaceNeighbors.clear();
+  this->Orientation.clear();
+  this->OriginalCellIds.clear();
+  this->Scalars.clear();
+  this->NumberOfSkippedCells = 0;
+  this->NumberOfBoundaryFaces = 0;
+  this->NumberOfInvertedCells = 0;
+  this->NumberOfDegenerateCells = 0;
+  this->NumberOfNonFiniteScalars = 0;
+  this->Modified();
+  if (!grid)
+  {
+    vtkErrorMacro("Build: no grid.");
+    return false;
+  }
+  const vtkIdType numPoints = grid->GetNumberOfPoints();
+  const vtkIdType numCells = grid->GetNumberOfCells();
+  this->InputNumberOfPoints = numPoints;
+  this->InputNumberOfCells = numCells;
+  if (numPoints == 0 || numCells == 0 || !grid->GetPoints())
+  {
+    vtkErrorMacro("Build: the grid is empty (" << numPoints << " points, " << numCells << " cells).");
+    return false;
+  }
+
+  grid->GetBounds(this->Bounds);
+  for (int c = 0; c < 3; ++c)
+  {
+    this->Center[c] = 0.5 * (this->Bounds[2 * c] + this->Bounds[2 * c + 1]);
+  }
+  this->Points.resize(3 * static_cast<size_t>(numPoints));
+  vtkPoints* points = grid->GetPoints();
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    double p[3];
+    points->GetPoint(i, p);
+    for (int c = 0; c < 3; ++c)
+    {
+      this->Points[3 * i + c] = p[c] - this->Center[c];
+    }
+  }
+
+  vtkIdType npts = 0;
+  const vtkIdType* pts = nullptr;
+  for (vtkIdType cellId = 0; cellId < numCells; ++cellId)
+  {
+    const int type = grid->GetCellType(cellId);
+    if (type != VTK_HEXAHEDRON && type != VTK_VOXEL)
+    {
+      ++this->NumberOfSkippedCells;
+      continue;
+    }
+    grid->GetCellPoints(cellId, npts, pts);
+    vtkIdType ids[8];
+    static const int voxelToHex[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
+    for (int k = 0; k < 8; ++k)
+    {
+      ids[k] = pts[type == VTK_VOXEL ? voxelToHex[k] : k];
+    }
+    const signed char orientation = CellOrientation(this->Points.data(), ids);
+    this->NumberOfInvertedCells += orientation < 0 ? 1 : 0;
+    this->NumberOfDegenerateCells += orientation == 0 ? 1 : 0;
+    this->CellPoints.insert(this->CellPoints.end(), ids, ids + 8);
+    this->Orientation.push_back(orientation);
+    this->OriginalCellIds.push_back(cellId);
+  }
+  if (this->NumberOfSkippedCells > 0)
+  {
+    vtkWarningMacro("Skipped " << this->NumberOfSkippedCells << " of " << numCells
+                               << " cells that are not hexahedra.");
+  }
+  if (this->Orientation.empty())
+  {
+    vtkErrorMacro("Build: the grid has no hexahedron.");
+    return false;
+  }
+  this->BuildAdjacency();
+  return true;
+}
+
+void vtkHexahedralMesh::BuildAdjacency()
+{
+  const vtkIdType numCells = this->GetNumberOfCells();
+  std::vector<FaceKey> keys(static_cast<size_t>(numCells) * 6);
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    for (int f = 0; f < 6; ++f)
+    {
+      FaceKey& key = keys[6 * c + f];
+      for (int k = 0; k < 4; ++k)
+      {
+        key.Ids[k] = this->CellPoints[8 * c + hvn::kHexFaces[f][k]];
+      }
+      std::sort(key.Ids.begin(), key.Ids.end());
+      key.CellFace = 6 * c + f;
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  this->FaceNeighbors.assign(keys.size(), -1);
+  for (size_t i = 0; i + 1 < keys.size();)
+  {
+    size_t j = i + 1;
+    while (j < keys.size() && keys[j].Ids == keys[i].Ids)
+    {
+      ++j;
+    }
+    if (j - i == 2)
+    {
+      this->FaceNeighbors[keys[i].CellFace] = keys[i + 1].CellFace / 6;
+      this->FaceNeighbors[keys[i + 1].CellFace] = keys[i].CellFace / 6;
+    }
+    // A face shared by more than two cells is non-manifold: left as boundary on all sides.
+    i = j;
+  }
+  this->NumberOfBoundaryFaces = static_cast<vtkIdType>(
+    std::count(this->FaceNeighbors.begin(), this->FaceNeighbors.end(), vtkIdType(-1)));
+}
+
+bool vtkHexahedralMesh::SetScalars(vtkDataArray* array, int association, int component)
+{
+  this->Scalars.clear();
+  this->NumberOfNonFiniteScalars = 0;
+  this->ScalarRange[0] = this->ScalarRange[1] = 0.0;
+  this->Modified();
+  if (!array)
+  {
+    vtkErrorMacro("SetScalars: no array.");
+    return false;
+  }
+  const int numComponents = array->GetNumberOfComponents();
+  if (component >= numComponents || component < -1)
+  {
+    vtkErrorMacro("SetScalars: component " << component << " of array '"
+                                           << (array->GetName() ? array->GetName() : "(unnamed)")
+                                           << "' which has " << numComponents << " components.");
+    return false;
+  }
+  const bool cells = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  const vtkIdType expected = cells ? this->InputNumberOfCells : this->InputNumberOfPoints;
+  if (array->GetNumberOfTuples() != expected)
+  {
+    vtkErrorMacro("SetScalars: array '" << (array->GetName() ? array->GetName() : "(unnamed)")
+                                        << "' has " << array->GetNumberOfTuples()
+                                        << " tuples; the grid has " << expected
+                                        << (cells ? " cells." : " points."));
+    return false;
+  }
+  auto value = [array, component, numComponents](vtkIdType i) {
+    if (numComponents == 1)
+    {
+      return array->GetComponent(i, 0);
+    }
+    if (component >= 0)
+    {
+      return array->GetComponent(i, component);
+    }
+    double sum = 0.0;
+    for (int c = 0; c < numComponents; ++c)
+    {
+      const double x = array->GetComponent(i, c);
+      sum += x * x;
+    }
+    return std::sqrt(sum);
+  };
+  const vtkIdType n = cells ? this->GetNumberOfCells() : this->InputNumberOfPoints;
+  this->Scalars.resize(static_cast<size_t>(n));
+  double lo = 1e300, hi = -1e300;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double s = value(cells ? this->OriginalCellIds[i] : i);
+    this->Scalars[i] = s;
+    if (std::isfinite(s))
+    {
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+    else
+    {
+      ++this->NumberOfNonFiniteScalars;
+    }
+  }
+  if (lo <= hi)
+  {
+    this->ScalarRange[0] = lo;
+    this->ScalarRange[1] = hi;
+  }
+  this->CellScalars = cells;
+  if (this->NumberOfNonFiniteScalars > 0)
+  {
+    vtkWarningMacro(<< this->NumberOfNonFiniteScalars
+                    << " scalars are NaN or infinite; the cells that use them are rendered transparent.");
+  }
+  return true;
+}
+
+double vtkHexahedralMesh::GetSize() const
+{
+  return std::max(this->Bounds[1] - this->Bounds[0],
+    std::max(this->Bounds[3] - this->Bounds[2], this->Bounds[5] - this->Bounds[4]));
+}
+
+void vtkHexahedralMesh::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfCells: " << this->GetNumberOfCells() << "\n";
+  os << indent << "NumberOfPoints: " << this->GetNumberOfPoints() << "\n";
+  os << indent << "NumberOfSkippedCells: " << this->NumberOfSkippedCells << "\n";
+  os << indent << "NumberOfBoundaryFaces: " << this->NumberOfBoundaryFaces << "\n";
+  os << indent << "NumberOfInvertedCells: " << this->NumberOfInvertedCells << "\n";
+  os << indent << "NumberOfDegenerateCells: " << this->NumberOfDegenerateCells << "\n";
+  os << indent << "CellScalars: " << this->CellScalars << "\n";
+  os << indent << "Center: " << this->Center[0] << " " << this->Center[1] << " " << this->Center[2] << "\n";
+}

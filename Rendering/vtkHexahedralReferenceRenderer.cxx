@@ -1,0 +1,883 @@
+#include "vtkHexahedralReferenceRenderer.h"
+
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkHexVolumeNumerics.h"
+#include "vtkHexahedralMesh.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkLinearizedTransferFunction.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTimerLog.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace hvn = vtkHexVolumeNumerics;
+using Vec3 = hvn::Vec3<double>;
+using Result = hvn::PieceResult<double>;
+
+namespace
+{
+//------------------------------------------------------------------------------
+// Bounding-volume hierarchy over the cells: which cells a ray may cross.
+//------------------------------------------------------------------------------
+struct BVHNode
+{
+  double Lo[3];
+  double Hi[3];
+  vtkIdType First; // leaf: first index into Order; inner: index of the left child
+  int Count;       // leaf: number of cells; inner: 0 (right child = First + 1... see Build)
+  vtkIdType Right;
+};
+
+class CellBVH
+{
+public:
+  void Build(const vtkHexahedralMesh& mesh)
+  {
+    const vtkIdType n = mesh.GetNumberOfCells();
+    const std::vector<double>& points = mesh.GetPoints();
+    const std::vector<vtkIdType>& cells = mesh.GetCellPoints();
+    const double pad = 1e-9 * std::max(mesh.GetSize(), 1e-300);
+    this->Boxes.assign(6 * static_cast<size_t>(n), 0.0);
+    this->Centroids.assign(3 * static_cast<size_t>(n), 0.0);
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      double* box = &this->Boxes[6 * c];
+      box[0] = box[2] = box[4] = 1e300;
+      box[1] = box[3] = box[5] = -1e300;
+      for (int k = 0; k < 8; ++k)
+      {
+        const double* p = &points[3 * cells[8 * c + k]];
+        for (int a = 0; a < 3; ++a)
+        {
+          box[2 * a] = std::min(box[2 * a], p[a] - pad);
+          box[2 * a + 1] = std::max(box[2 * a + 1], p[a] + pad);
+        }
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        this->Centroids[3 * c + a] = 0.5 * (box[2 * a] + box[2 * a + 1]);
+      }
+    }
+    this->Order.resize(static_cast<size_t>(n));
+    std::iota(this->Order.begin(), this->Order.end(), vtkIdType(0));
+    this->Nodes.clear();
+    this->Nodes.reserve(2 * static_cast<size_t>(n));
+    this->BuildNode(0, n);
+  }
+
+  /// Calls visit(cell) for every cell whose box meets the segment o + t d, t in [t0, t1].
+  template <typename F>
+  void Traverse(const Vec3& o, const Vec3& d, double t0, double t1, std::vector<vtkIdType>& stack,
+    F&& visit) const
+  {
+    if (this->Nodes.empty())
+    {
+      return;
+    }
+    stack.clear();
+    stack.push_back(0);
+    while (!stack.empty())
+    {
+      const BVHNode& node = this->Nodes[stack.back()];
+      stack.pop_back();
+      if (!SegmentMeetsBox(node.Lo, node.Hi, o, d, t0, t1))
+      {
+        continue;
+      }
+      if (node.Count > 0)
+      {
+        for (int k = 0; k < node.Count; ++k)
+        {
+          const vtkIdType cell = this->Order[node.First + k];
+          const double* box = &this->Boxes[6 * cell];
+          const double lo[3] = { box[0], box[2], box[4] };
+          const double hi[3] = { box[1], box[3], box[5] };
+          if (SegmentMeetsBox(lo, hi, o, d, t0, t1))
+          {
+            visit(cell);
+          }
+        }
+      }
+      else
+      {
+        stack.push_back(node.First);
+        stack.push_back(node.Right);
+      }
+    }
+  }
+
+private:
+  static bool SegmentMeetsBox(
+    const double lo[3], const double hi[3], const Vec3& o, const Vec3& d, double t0, double t1)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (d[a] == 0.0)
+      {
+        if (o[a] < lo[a] || o[a] > hi[a])
+        {
+          return false;
+        }
+        continue;
+      }
+      const double inv = 1.0 / d[a];
+      double ta = (lo[a] - o[a]) * inv;
+      double tb = (hi[a] - o[a]) * inv;
+      if (ta > tb)
+      {
+        std::swap(ta, tb);
+      }
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1)
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  vtkIdType BuildNode(vtkIdType begin, vtkIdType end)
+  {
+    const vtkIdType index = static_cast<vtkIdType>(this->Nodes.size());
+    this->Nodes.push_back(BVHNode());
+    BVHNode node;
+    double clo[3] = { 1e300, 1e300, 1e300 }, chi[3] = { -1e300, -1e300, -1e300 };
+    for (int a = 0; a < 3; ++a)
+    {
+      node.Lo[a] = 1e300;
+      node.Hi[a] = -1e300;
+    }
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      const vtkIdType c = this->Order[i];
+      for (int a = 0; a < 3; ++a)
+      {
+        node.Lo[a] = std::min(node.Lo[a], this->Boxes[6 * c + 2 * a]);
+        node.Hi[a] = std::max(node.Hi[a], this->Boxes[6 * c + 2 * a + 1]);
+        clo[a] = std::min(clo[a], this->Centroids[3 * c + a]);
+        chi[a] = std::max(chi[a], this->Centroids[3 * c + a]);
+      }
+    }
+    if (end - begin <= 4)
+    {
+      node.First = begin;
+      node.Count = static_cast<int>(end - begin);
+      node.Right = -1;
+      this->Nodes[index] = node;
+      return index;
+    }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+    {
+      if (chi[a] - clo[a] > chi[axis] - clo[axis])
+      {
+        axis = a;
+      }
+    }
+    const vtkIdType mid = begin + (end - begin) / 2;
+    std::nth_element(this->Order.begin() + begin, this->Order.begin() + mid, this->Order.begin() + end,
+      [this, axis](vtkIdType x, vtkIdType y) {
+        return this->Centroids[3 * x + axis] < this->Centroids[3 * y + axis];
+      });
+    node.Count = 0;
+    node.First = this->BuildNode(begin, mid);
+    node.Right = this->BuildNode(mid, end);
+    this->Nodes[index] = node;
+    return index;
+  }
+
+  std::vector<BVHNode> Nodes;
+  std::vector<vtkIdType> Order;
+  std::vector<double> Boxes;
+  std::vector<double> Centroids;
+};
+
+//------------------------------------------------------------------------------
+// Spectral panel rule: K Gauss-Legendre nodes on [0,1] and the matrix that
+// integrates the interpolant of values at those nodes from 0 to each node.
+//------------------------------------------------------------------------------
+constexpr int kPanelOrder = 8;
+
+struct SpectralRule
+{
+  double X[kPanelOrder];
+  double W[kPanelOrder];
+  double S[kPanelOrder][kPanelOrder];
+
+  SpectralRule()
+  {
+    const hvn::GaussLegendreRule& rule = hvn::GetGaussLegendreRule(kPanelOrder);
+    for (int i = 0; i < kPanelOrder; ++i)
+    {
+      this->X[i] = 0.5 * (rule.Nodes[i] + 1.0);
+      this->W[i] = 0.5 * rule.Weights[i];
+    }
+    // S[i][j] = int_0^{X_i} l_j(y) dy, l_j the Lagrange basis on X (degree K-1),
+    // integrated exactly by the K-point rule on [0, X_i].
+    for (int i = 0; i < kPanelOrder; ++i)
+    {
+      for (int j = 0; j < kPanelOrder; ++j)
+      {
+        double sum = 0.0;
+        for (int m = 0; m < kPanelOrder; ++m)
+        {
+          const double y = this->X[i] * this->X[m];
+          double l = 1.0;
+          for (int q = 0; q < kPanelOrder; ++q)
+          {
+            if (q != j)
+            {
+              l *= (y - this->X[q]) / (this->X[j] - this->X[q]);
+            }
+          }
+          sum += this->W[m] * l;
+        }
+        this->S[i][j] = this->X[i] * sum;
+      }
+    }
+  }
+};
+
+const SpectralRule& GetSpectralRule()
+{
+  static const SpectralRule rule;
+  return rule;
+}
+
+//------------------------------------------------------------------------------
+// One ray.
+//------------------------------------------------------------------------------
+struct CellInterval
+{
+  double T0, T1;
+  vtkIdType Cell;
+  Vec3 P0, P1; // parametric coordinates at T0, T1 where known (face hits)
+  bool HasP0, HasP1;
+  bool operator<(const CellInterval& o) const { return this->T0 < o.T0; }
+};
+
+struct FaceHit
+{
+  double T;
+  Vec3 P;
+  bool Enter;
+  bool operator<(const FaceHit& o) const
+  {
+    // At equal t, entries first: a ray grazing an edge enters and leaves at once.
+    return this->T != o.T ? this->T < o.T : (this->Enter && !o.Enter);
+  }
+};
+
+struct Counters
+{
+  vtkIdType Evaluations = 0;
+  vtkIdType InversionFailures = 0;
+  vtkIdType Unclosed = 0;
+};
+
+struct Scene
+{
+  const vtkHexahedralMesh* Mesh = nullptr;
+  const CellBVH* BVH = nullptr;
+  hvn::TransferFunctionView<double> TF;
+  double Tolerance = 1e-6;
+};
+
+/// The exact isoparametric field along one cell interval, lambda in [0,1].
+class CellField
+{
+public:
+  CellField(const Scene& scene, const CellInterval& interval, const Vec3& o, const Vec3& d,
+    Counters& counters)
+    : Origin(o)
+    , Direction(d)
+    , Interval(interval)
+    , Count(counters)
+  {
+    const std::vector<double>& points = scene.Mesh->GetPoints();
+    const vtkIdType* ids = &scene.Mesh->GetCellPoints()[8 * interval.Cell];
+    Vec3 x[8];
+    double f[8];
+    this->Finite = true;
+    for (int k = 0; k < 8; ++k)
+    {
+      const double* p = &points[3 * ids[k]];
+      x[k] = Vec3(p[0], p[1], p[2]);
+      f[k] = scene.Mesh->GetScalars()[ids[k]];
+      this->Finite = this->Finite && std::isfinite(f[k]);
+    }
+    hvn::TrilinearCoefficients(x, this->X);
+    hvn::TrilinearCoefficients(f, this->F);
+    this->Last = interval.HasP0 ? interval.P0 : (interval.HasP1 ? interval.P1 : Vec3(0.5));
+  }
+
+  bool IsFinite() const { return this->Finite; }
+  const double* FieldCoefficients() const { return this->F; }
+
+  double Scalar(double lambda)
+  {
+    const CellInterval& in = this->Interval;
+    if (lambda == 0.0 && in.HasP0)
+    {
+      return hvn::EvaluateTrilinear(this->F, in.P0);
+    }
+    if (lambda == 1.0 && in.HasP1)
+    {
+      return hvn::EvaluateTrilinear(this->F, in.P1);
+    }
+    const Vec3 x = this->Origin + (in.T0 + lambda * (in.T1 - in.T0)) * this->Direction;
+    const Vec3 guess = (in.HasP0 && in.HasP1) ? in.P0 + lambda * (in.P1 - in.P0) : this->Last;
+    Vec3 p;
+    ++this->Count.Evaluations;
+    if (!hvn::InvertTrilinear(this->X, x, guess, 40, 1e-14, p) &&
+      !hvn::InvertTrilinear(this->X, x, Vec3(0.5), 60, 1e-14, p))
+    {
+      ++this->Count.InversionFailures;
+      p = guess;
+    }
+    this->Last = p;
+    return hvn::EvaluateTrilinear(this->F, p);
+  }
+
+private:
+  Vec3 Origin, Direction;
+  const CellInterval& Interval;
+  Counters& Count;
+  Vec3 X[8];
+  double F[8];
+  Vec3 Last;
+  bool Finite;
+};
+
+class RayTracer
+{
+public:
+  RayTracer(const Scene& scene, Counters& counters)
+    : S(scene)
+    , Count(counters)
+    , Rule(GetSpectralRule())
+  {
+  }
+
+  /// The ray o + t d, t in [0, 1] (near to far plane), o relative to the mesh centre.
+  Result Trace(const Vec3& o, const Vec3& d)
+  {
+    this->Intervals.clear();
+    this->S.BVH->Traverse(o, d, 0.0, 1.0, this->Stack, [&](vtkIdType cell) { this->AddCell(cell, o, d); });
+    std::sort(this->Intervals.begin(), this->Intervals.end());
+    const double rayLength = glm::length(d);
+    double inside = 0.0;
+    for (const CellInterval& in : this->Intervals)
+    {
+      inside += (in.T1 - in.T0) * rayLength;
+    }
+    Result acc;
+    for (const CellInterval& in : this->Intervals)
+    {
+      if (acc.Transmittance < this->S.Tolerance * 1e-3)
+      {
+        break;
+      }
+      this->IntegrateInterval(in, o, d, rayLength, inside, acc);
+    }
+    return acc;
+  }
+
+private:
+  // The parts of the line o + t d inside one cell, clipped to [0, 1].
+  void AddCell(vtkIdType cell, const Vec3& o, const Vec3& d)
+  {
+    const signed char orientation = this->S.Mesh->GetOrientation()[cell];
+    if (orientation == 0)
+    {
+      return; // no volume
+    }
+    const std::vector<double>& points = this->S.Mesh->GetPoints();
+    const vtkIdType* cellIds = &this->S.Mesh->GetCellPoints()[8 * cell];
+    this->Hits.clear();
+    for (int f = 0; f < 6; ++f)
+    {
+      vtkIdType ids[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        ids[k] = cellIds[hvn::kHexFaces[f][k]];
+      }
+      std::array<int, 4> order;
+      bool reversed;
+      vtkHexahedralMesh::CanonicalFace(ids, order, reversed);
+      Vec3 q[4], cp[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        const double* p = &points[3 * ids[order[k]]];
+        q[k] = Vec3(p[0], p[1], p[2]);
+        const int* corner = hvn::kCornerParametric[hvn::kHexFaces[f][order[k]]];
+        cp[k] = Vec3(corner[0], corner[1], corner[2]);
+      }
+      // Canonical corners: q[0] = q00, q[1] = q10, q[2] = q11, q[3] = q01.
+      hvn::PatchHit<double> hits[2];
+      const int n = hvn::IntersectRayBilinearPatch(o, d, q[0], q[1], q[2], q[3], 1e-10, hits);
+      const double outward = (reversed ? -1.0 : 1.0) * orientation;
+      for (int h = 0; h < n; ++h)
+      {
+        const double u = hits[h].u, v = hits[h].v;
+        const double facing = glm::dot(d, hvn::BilinearPatchNormal(q[0], q[1], q[2], q[3], u, v)) * outward;
+        if (facing == 0.0)
+        {
+          continue; // tangent: neither enters nor leaves
+        }
+        this->Hits.push_back(FaceHit{ hits[h].t, hvn::BilinearPatchPoint(cp[0], cp[1], cp[2], cp[3], u, v), facing < 0.0 });
+      }
+    }
+    std::sort(this->Hits.begin(), this->Hits.end());
+    bool in = false;
+    CellInterval current{};
+    for (const FaceHit& hit : this->Hits)
+    {
+      if (hit.Enter && !in)
+      {
+        in = true;
+        current.T0 = hit.T;
+        current.P0 = hit.P;
+      }
+      else if (!hit.Enter && in)
+      {
+        in = false;
+        current.T1 = hit.T;
+        current.P1 = hit.P;
+        this->Clip(current, cell);
+      }
+    }
+    if (in)
+    {
+      ++this->Count.Unclosed;
+    }
+  }
+
+  void Clip(CellInterval in, vtkIdType cell)
+  {
+    in.Cell = cell;
+    in.HasP0 = in.T0 >= 0.0;
+    in.HasP1 = in.T1 <= 1.0;
+    in.T0 = std::max(in.T0, 0.0);
+    in.T1 = std::min(in.T1, 1.0);
+    if (in.T1 > in.T0)
+    {
+      this->Intervals.push_back(in);
+    }
+  }
+
+  void IntegrateInterval(const CellInterval& in, const Vec3& o, const Vec3& d, double rayLength,
+    double inside, Result& acc)
+  {
+    const double L = (in.T1 - in.T0) * rayLength;
+    if (this->S.Mesh->GetCellScalars())
+    {
+      const double s = this->S.Mesh->GetScalars()[in.Cell];
+      if (!std::isfinite(s))
+      {
+        return;
+      }
+      Vec3 kappa;
+      double tau;
+      hvn::EvaluateTransferFunction(this->S.TF, s, kappa, tau);
+      Result piece;
+      piece.Transmittance = std::exp(-tau * L);
+      piece.Color = kappa * (1.0 - piece.Transmittance);
+      hvn::CompositeFrontToBack(acc, piece);
+      return;
+    }
+    CellField field(this->S, in, o, d, this->Count);
+    if (!field.IsFinite())
+    {
+      return;
+    }
+    this->SplitPoints(field, in);
+    // Error budget of this cell per unit lambda: its share of the ray's length.
+    const double budget = this->S.Tolerance * L / std::max(inside, 1e-300);
+    for (size_t i = 0; i + 1 < this->Splits.size(); ++i)
+    {
+      const double a = this->Splits[i], b = this->Splits[i + 1];
+      if (b > a)
+      {
+        this->AdaptivePiece(field, a, b, L, budget, this->Panel(field, a, b, L), 0, acc);
+      }
+    }
+  }
+
+  // Split points in [0, 1]: where the exact field crosses a transfer-function node.
+  void SplitPoints(CellField& field, const CellInterval& in)
+  {
+    // Candidates that bracket the crossings: the critical points of the
+    // linear-parametric cubic (where the field turns) and a few uniform points.
+    std::vector<double>& probes = this->Probes;
+    probes.assign({ 0.0, 0.25, 0.5, 0.75, 1.0 });
+    if (in.HasP0 && in.HasP1)
+    {
+      double c[4], crit[2];
+      hvn::CubicAlongSegment(field.FieldCoefficients(), in.P0, in.P1 - in.P0, c);
+      const int nc = hvn::CubicCriticalPoints(c, crit);
+      probes.insert(probes.end(), crit, crit + nc);
+      std::sort(probes.begin(), probes.end());
+    }
+    this->ProbeValues.resize(probes.size());
+    for (size_t i = 0; i < probes.size(); ++i)
+    {
+      this->ProbeValues[i] = field.Scalar(probes[i]);
+    }
+    this->Splits = probes;
+    const hvn::TransferFunctionView<double>& tf = this->S.TF;
+    for (size_t i = 0; i + 1 < probes.size(); ++i)
+    {
+      const double ga = this->ProbeValues[i], gb = this->ProbeValues[i + 1];
+      const double lo = std::min(ga, gb), hi = std::max(ga, gb);
+      const double* first = std::upper_bound(tf.Scalars, tf.Scalars + tf.NumberOfNodes, lo);
+      for (const double* node = first; node < tf.Scalars + tf.NumberOfNodes && *node < hi; ++node)
+      {
+        if (node > first && *node == *(node - 1))
+        {
+          continue; // coincident nodes: one crossing
+        }
+        this->Splits.push_back(this->Crossing(field, probes[i], probes[i + 1], ga - *node, gb - *node, *node));
+      }
+    }
+    std::sort(this->Splits.begin(), this->Splits.end());
+  }
+
+  // Illinois (modified regula falsi) on the exact field, bracket [a, b].
+  static double Crossing(CellField& field, double a, double b, double fa, double fb, double value)
+  {
+    int side = 0;
+    double x = 0.5 * (a + b);
+    for (int it = 0; it < 100 && b - a > 1e-15; ++it)
+    {
+      x = (a * fb - b * fa) / (fb - fa);
+      if (!(x > a && x < b))
+      {
+        x = 0.5 * (a + b);
+      }
+      const double fx = field.Scalar(x) - value;
+      if (fx == 0.0)
+      {
+        return x;
+      }
+      if ((fx < 0.0) == (fa < 0.0))
+      {
+        a = x;
+        fa = fx;
+        if (side == -1)
+        {
+          fb *= 0.5;
+        }
+        side = -1;
+      }
+      else
+      {
+        b = x;
+        fb = fx;
+        if (side == 1)
+        {
+          fa *= 0.5;
+        }
+        side = 1;
+      }
+    }
+    return x;
+  }
+
+  // One panel [a, b] of the spectral rule: colour and transmittance.
+  Result Panel(CellField& field, double a, double b, double L)
+  {
+    const SpectralRule& r = this->Rule;
+    double tau[kPanelOrder];
+    Vec3 kappa[kPanelOrder];
+    for (int i = 0; i < kPanelOrder; ++i)
+    {
+      hvn::EvaluateTransferFunction(this->S.TF, field.Scalar(a + (b - a) * r.X[i]), kappa[i], tau[i]);
+    }
+    const double scale = L * (b - a);
+    Result result;
+    double total = 0.0;
+    for (int i = 0; i < kPanelOrder; ++i)
+    {
+      double depth = 0.0;
+      for (int j = 0; j < kPanelOrder; ++j)
+      {
+        depth += r.S[i][j] * tau[j];
+      }
+      result.Color += (scale * r.W[i] * tau[i] * std::exp(-scale * std::max(depth, 0.0))) * kappa[i];
+      total += r.W[i] * tau[i];
+    }
+    result.Transmittance = std::exp(-scale * total);
+    return result;
+  }
+
+  // Accept the panel when halving it changes the result by less than its share of
+  // the tolerance (weighted by what is still visible); else recurse, front first.
+  void AdaptivePiece(CellField& field, double a, double b, double L, double budget,
+    const Result& whole, int depth, Result& acc)
+  {
+    const double m = 0.5 * (a + b);
+    const Result left = this->Panel(field, a, m, L);
+    const Result right = this->Panel(field, m, b, L);
+    Result halves = left;
+    hvn::CompositeFrontToBack(halves, right);
+    const Vec3 dc = glm::abs(halves.Color - whole.Color);
+    const double error = std::max(std::max(dc.x, std::max(dc.y, dc.z)),
+      std::abs(halves.Transmittance - whole.Transmittance));
+    if (error * acc.Transmittance <= budget * (b - a) || depth >= 40 || !(m > a && m < b) ||
+      acc.Transmittance < this->S.Tolerance * 1e-3)
+    {
+      hvn::CompositeFrontToBack(acc, halves);
+      return;
+    }
+    this->AdaptivePiece(field, a, m, L, budget, left, depth + 1, acc);
+    this->AdaptivePiece(field, m, b, L, budget, right, depth + 1, acc);
+  }
+
+  const Scene& S;
+  Counters& Count;
+  const SpectralRule& Rule;
+  std::vector<vtkIdType> Stack;
+  std::vector<CellInterval> Intervals;
+  std::vector<FaceHit> Hits;
+  std::vector<double> Probes, ProbeValues, Splits;
+};
+} // namespace
+
+//------------------------------------------------------------------------------
+struct vtkHexahedralReferenceRenderer::Cache
+{
+  vtkNew<vtkHexahedralMesh> Mesh;
+  CellBVH BVH;
+  vtkUnstructuredGrid* Grid = nullptr;
+  vtkMTimeType GeometryTime = 0;
+  vtkDataArray* Array = nullptr;
+  vtkMTimeType ArrayTime = 0;
+  int Association = -1;
+  int Component = -2;
+  vtkNew<vtkLinearizedTransferFunction> TF;
+};
+
+vtkStandardNewMacro(vtkHexahedralReferenceRenderer);
+vtkCxxSetObjectMacro(vtkHexahedralReferenceRenderer, VolumeProperty, vtkVolumeProperty);
+vtkCxxSetObjectMacro(vtkHexahedralReferenceRenderer, Camera, vtkCamera);
+
+vtkHexahedralReferenceRenderer::vtkHexahedralReferenceRenderer()
+  : MeshCache(new Cache)
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(1);
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS_THEN_CELLS, vtkDataSetAttributes::SCALARS);
+}
+
+vtkHexahedralReferenceRenderer::~vtkHexahedralReferenceRenderer()
+{
+  this->SetVolumeProperty(nullptr);
+  this->SetCamera(nullptr);
+}
+
+vtkMTimeType vtkHexahedralReferenceRenderer::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->VolumeProperty)
+  {
+    t = std::max(t, this->VolumeProperty->GetMTime());
+  }
+  if (this->Camera)
+  {
+    t = std::max(t, this->Camera->GetMTime());
+  }
+  return t;
+}
+
+int vtkHexahedralReferenceRenderer::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+  return 1;
+}
+
+int vtkHexahedralReferenceRenderer::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int extent[6] = { 0, std::max(this->ImageSize[0], 1) - 1, 0,
+    std::max(this->ImageSize[1], 1) - 1, 0, 0 };
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_FLOAT, 4);
+  return 1;
+}
+
+int vtkHexahedralReferenceRenderer::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::GetData(inputVector[0], 0);
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  const int width = this->ImageSize[0], height = this->ImageSize[1];
+  if (width < 1 || height < 1)
+  {
+    vtkErrorMacro("ImageSize " << width << " x " << height << " is empty.");
+    return 0;
+  }
+  output->SetExtent(0, width - 1, 0, height - 1, 0, 0);
+  output->AllocateScalars(VTK_FLOAT, 4);
+  vtkFloatArray* pixels = vtkFloatArray::SafeDownCast(output->GetPointData()->GetScalars());
+  pixels->SetName("RGBA");
+  pixels->Fill(0.0f);
+  if (!this->VolumeProperty || !this->Camera)
+  {
+    vtkErrorMacro(<< (this->VolumeProperty ? "No camera set." : "No volume property set."));
+    return 0;
+  }
+  if (!grid || grid->GetNumberOfCells() == 0)
+  {
+    vtkErrorMacro("The input grid is empty.");
+    return 0;
+  }
+  int association = -1;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  if (!array)
+  {
+    vtkErrorMacro("The input has no scalars to render (set them with SetInputArrayToProcess).");
+    return 0;
+  }
+
+  // Topology and search structure only when the geometry changed.
+  Cache& cache = *this->MeshCache;
+  const vtkMTimeType geometryTime =
+    std::max(grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0, grid->GetCells() ? grid->GetCells()->GetMTime() : 0);
+  if (cache.Grid != grid || cache.GeometryTime != geometryTime)
+  {
+    if (!cache.Mesh->Build(grid))
+    {
+      cache.Grid = nullptr;
+      return 0;
+    }
+    cache.BVH.Build(*cache.Mesh);
+    cache.Grid = grid;
+    cache.GeometryTime = geometryTime;
+    cache.Array = nullptr;
+  }
+  if (cache.Array != array || cache.ArrayTime != array->GetMTime() || cache.Association != association ||
+    cache.Component != this->ScalarComponent)
+  {
+    if (!cache.Mesh->SetScalars(array, association, this->ScalarComponent))
+    {
+      cache.Array = nullptr;
+      return 0;
+    }
+    cache.Array = array;
+    cache.ArrayTime = array->GetMTime();
+    cache.Association = association;
+    cache.Component = this->ScalarComponent;
+  }
+  if (!cache.TF->Build(this->VolumeProperty, 0))
+  {
+    return 0;
+  }
+
+  Scene scene;
+  scene.Mesh = cache.Mesh;
+  scene.BVH = &cache.BVH;
+  scene.TF = cache.TF->GetView();
+  scene.Tolerance = this->ErrorTolerance;
+
+  // Rays through pixel centres, from the near (NDC z = -1) to the far plane (z = 1).
+  vtkMatrix4x4* worldToNdc =
+    this->Camera->GetCompositeProjectionTransformMatrix(double(width) / height, -1.0, 1.0);
+  vtkNew<vtkMatrix4x4> ndcToWorld;
+  vtkMatrix4x4::Invert(worldToNdc, ndcToWorld);
+  const double* center = cache.Mesh->GetCenter();
+  auto unproject = [&](double x, double y, double z) {
+    const double in[4] = { x, y, z, 1.0 };
+    double out[4];
+    ndcToWorld->MultiplyPoint(in, out);
+    return Vec3(out[0] / out[3] - center[0], out[1] / out[3] - center[1], out[2] / out[3] - center[2]);
+  };
+
+  const double start = vtkTimerLog::GetUniversalTime();
+  float* rgba = pixels->GetPointer(0);
+  Counters total;
+  // The thread-local counters must be created under the back-end that runs the loop.
+  auto traceRows = [&]() {
+    vtkSMPThreadLocal<Counters> counters;
+    vtkSMPTools::For(0, height, 1, [&](vtkIdType rowBegin, vtkIdType rowEnd) {
+      Counters& local = counters.Local();
+      RayTracer tracer(scene, local);
+      for (vtkIdType j = rowBegin; j < rowEnd; ++j)
+      {
+        for (int i = 0; i < width; ++i)
+        {
+          const double x = 2.0 * (i + 0.5) / width - 1.0;
+          const double y = 2.0 * (j + 0.5) / height - 1.0;
+          const Vec3 nearPoint = unproject(x, y, -1.0);
+          const Vec3 farPoint = unproject(x, y, 1.0);
+          const Result r = tracer.Trace(nearPoint, farPoint - nearPoint);
+          float* px = rgba + 4 * (static_cast<size_t>(j) * width + i);
+          px[0] = static_cast<float>(r.Color.x);
+          px[1] = static_cast<float>(r.Color.y);
+          px[2] = static_cast<float>(r.Color.z);
+          px[3] = static_cast<float>(1.0 - r.Transmittance);
+        }
+      }
+    });
+    for (const Counters& c : counters)
+    {
+      total.Evaluations += c.Evaluations;
+      total.InversionFailures += c.InversionFailures;
+      total.Unclosed += c.Unclosed;
+    }
+  };
+  const std::string backend = vtkSMPTools::GetBackend();
+  if (this->NumberOfThreads == 1 || backend != "Sequential")
+  {
+    vtkSMPTools::LocalScope(vtkSMPTools::Config{ this->NumberOfThreads }, traceRows);
+  }
+  else
+  {
+    // VTK's default back-end here is Sequential; the threaded one is built in as well.
+    vtkSMPTools::LocalScope(vtkSMPTools::Config{ this->NumberOfThreads, "STDThread", false }, traceRows);
+  }
+  this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+  this->NumberOfFieldEvaluations = total.Evaluations;
+  this->NumberOfInversionFailures = total.InversionFailures;
+  this->NumberOfUnclosedCrossings = total.Unclosed;
+  if (total.InversionFailures > 0)
+  {
+    vtkWarningMacro(<< total.InversionFailures
+                    << " samples in degenerate cells could not be mapped back to parametric "
+                       "coordinates; the linear-parametric estimate was used there.");
+  }
+  return 1;
+}
+
+void vtkHexahedralReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
+  os << indent << "ErrorTolerance: " << this->ErrorTolerance << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "VolumeProperty: " << this->VolumeProperty << "\n";
+  os << indent << "Camera: " << this->Camera << "\n";
+  os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+}

@@ -1,0 +1,10 @@
+set(HEXVOLUME_BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline")
+set(HEXVOLUME_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${HEXVOLUME_TEST_OUTPUT_DIR}")
+
+if (HEXVOLUME_BUILD_PARAVIEW_PLUGIN)
+  add_subdirectory(ParaView)
+else ()
+  add_subdirectory(Cxx)
+  add_subdirectory(Python)
+endif ()

@@ -1,0 +1,47 @@
+# C++ tests, VTK style: one driver (create_test_sourcelist with VTK's rendering test
+# driver), each test run with -D <data> -T <temporary> -V <baseline>.
+set(_vtk_build_TEST_OUTPUT_DIRECTORY "${HEXVOLUME_TEST_OUTPUT_DIR}")
+include("${VTK_DIR}/vtkTestingRenderingDriver.cmake")
+
+set(hexvolume_cxx_tests
+  TestBilinearPatch.cxx
+  TestControlPointTable.cxx
+  TestGaussLegendre.cxx
+  TestHexahedralTestMeshSource.cxx
+  TestImageComparison.cxx
+  TestLinearizedTransferFunction.cxx
+  TestPartialPreIntegration.cxx
+  TestPreIntegrationTable3D.cxx
+  TestReferenceClosedForms.cxx
+  TestReferenceImage.cxx
+  TestReferenceInvariance.cxx
+  TestSegmentIntegration.cxx
+  TestSegmentSplitting.cxx)
+# Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
+set(hexvolume_window_tests TestHexahedralTestMeshSource)
+
+create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
+  EXTRA_INCLUDE vtkTestingObjectFactory.h)
+add_executable(HexVolumeCxxTests ${hexvolume_cxx_sources})
+target_link_libraries(HexVolumeCxxTests PRIVATE
+  HexVolume::HexVolume
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
+  VTK::FiltersGeometry VTK::InteractionStyle VTK::RenderingCore
+  VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
+target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
+vtk_module_autoinit(TARGETS HexVolumeCxxTests
+  MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)
+
+foreach (test_file IN LISTS hexvolume_cxx_tests)
+  get_filename_component(test_name "${test_file}" NAME_WE)
+  add_test(NAME "HexVolume::${test_name}"
+    COMMAND HexVolumeCxxTests ${test_name}
+      -D "${HEXVOLUME_DATA_DIR}"
+      -T "${HEXVOLUME_TEST_OUTPUT_DIR}"
+      -V "${HEXVOLUME_BASELINE_DIR}/${test_name}.png")
+  set(labels "HexVolume;cxx")
+  if (test_name IN_LIST hexvolume_window_tests)
+    list(APPEND labels "window")
+  endif ()
+  set_tests_properties("HexVolume::${test_name}" PROPERTIES LABELS "${labels}" TIMEOUT 600)
+endforeach ()

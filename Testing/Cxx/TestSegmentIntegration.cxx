@@ -1,0 +1,129 @@
+// IntegrateSegment (what the GPU methods compute per cell) against a brute-force
+// integral: quadrature converges with the order, adaptive linear with exact psi is
+// exact for a linear field, and float (the GPU's precision) stays close to double.
+#include "HexVolumeTestUtilities.h"
+#include "vtkHexVolumeNumerics.h"
+#include "vtkLinearizedTransferFunction.h"
+#include "vtkPartialPreIntegrationTable.h"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace hvn = vtkHexVolumeNumerics;
+
+namespace
+{
+double MaxError(const hvn::PieceResult<double>& r, const std::array<double, 4>& truth)
+{
+  return std::max(std::max(std::abs(r.Color.x - truth[0]), std::abs(r.Color.y - truth[1])),
+    std::max(std::abs(r.Color.z - truth[2]), std::abs(1.0 - r.Transmittance - truth[3])));
+}
+
+template <typename T>
+hvn::SegmentIntegrator<T> Quadrature(int n, std::vector<T>& nodes, std::vector<T>& weights)
+{
+  const hvn::GaussLegendreRule& rule = hvn::GetGaussLegendreRule(n);
+  nodes.assign(rule.Nodes.begin(), rule.Nodes.end());
+  weights.assign(rule.Weights.begin(), rule.Weights.end());
+  hvn::SegmentIntegrator<T> integrator;
+  integrator.Method = hvn::IntegrationMethod::Quadrature;
+  integrator.QuadratureOrder = n;
+  integrator.Nodes = nodes.data();
+  integrator.Weights = weights.data();
+  return integrator;
+}
+}
+
+int TestSegmentIntegration(int, char*[])
+{
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
+  color->AddRGBPoint(0.5, 1.0, 0.9, 0.1);
+  color->AddRGBPoint(1.0, 0.9, 0.1, 0.2);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.1);
+  opacity->AddPoint(0.35, 2.5);
+  opacity->AddPoint(0.4, 0.3);
+  opacity->AddPoint(1.0, 1.2);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(0.5);
+  vtkNew<vtkLinearizedTransferFunction> tf;
+  tf->Build(property);
+  const hvtest::DirectTransferFunction direct{ color, opacity, 0.5 };
+
+  // A cubic with two turns, crossing several nodes.
+  const double c[4] = { 0.2, 2.2, -4.2, 2.3 };
+  const double L = 1.3;
+  auto s = [&](double x) { return hvn::EvaluateCubic(c, x / L); };
+  std::vector<double> splits;
+  for (double node : { 0.0, 0.35, 0.4, 0.5, 1.0 })
+  {
+    hvtest::AppendCrossings(s, L, node, splits);
+  }
+  const auto truth = hvtest::BruteForceIntegral(s, L, splits, direct, 64);
+
+  std::vector<double> nodes, weights;
+  double previous = 1.0;
+  for (int n : { 1, 2, 4, 8, 16 })
+  {
+    const hvn::PieceResult<double> r = hvn::IntegrateSegment(c, L, tf->GetView(), Quadrature<double>(n, nodes, weights));
+    const double e = MaxError(r, truth);
+    std::cout << "quadrature n = " << n << ": error " << e << "\n";
+    HV_CHECK(e <= previous * 1.0001 || e < 1e-12, "no convergence at n = " << n << ": " << e << " after " << previous);
+    previous = e;
+    // Alpha uses the exact quartic optical depth whatever n is.
+    HV_CHECK(std::abs(1.0 - r.Transmittance - truth[3]) < 1e-12, "optical depth not exact at n = " << n);
+  }
+  HV_CHECK(previous < 1e-10, "order 16 error " << previous);
+
+  // Float, as on the GPU.
+  {
+    std::vector<float> fn, fw;
+    const float cf[4] = { 0.2f, 2.2f, -4.2f, 2.3f };
+    const hvn::PieceResult<float> rf = hvn::IntegrateSegment(cf, 1.3f, tf->GetFloatView(), Quadrature<float>(8, fn, fw));
+    const hvn::PieceResult<double> rd = hvn::IntegrateSegment(c, L, tf->GetView(), Quadrature<double>(8, nodes, weights));
+    const double e = std::max(std::abs(double(rf.Color.x) - rd.Color.x), std::abs(double(rf.Transmittance) - rd.Transmittance));
+    std::cout << "float vs double, n = 8: " << e << "\n";
+    HV_CHECK(e < 1e-5, "float and double differ by " << e);
+  }
+
+  // Adaptive linear: exact for a linear field with exact psi; close with the table.
+  {
+    const double lin[4] = { 0.05, 0.9, 0.0, 0.0 };
+    auto sl = [&](double x) { return hvn::EvaluateCubic(lin, x / L); };
+    std::vector<double> linSplits;
+    for (double node : { 0.35, 0.4, 0.5 })
+    {
+      hvtest::AppendCrossings(sl, L, node, linSplits);
+    }
+    const auto linTruth = hvtest::BruteForceIntegral(sl, L, linSplits, direct, 64);
+    hvn::SegmentIntegrator<double> adaptive;
+    adaptive.Method = hvn::IntegrationMethod::AdaptiveLinear;
+    const double exactError = MaxError(hvn::IntegrateSegment(lin, L, tf->GetView(), adaptive), linTruth);
+    vtkNew<vtkPartialPreIntegrationTable> psi;
+    adaptive.PsiTable = psi->GetTable();
+    adaptive.PsiTableSize = psi->GetSize();
+    const double tableError = MaxError(hvn::IntegrateSegment(lin, L, tf->GetView(), adaptive), linTruth);
+    std::cout << "adaptive linear, linear field: exact psi " << exactError << ", psi table " << tableError << "\n";
+    HV_CHECK(exactError < 1e-12, "adaptive linear with exact psi: " << exactError);
+    HV_CHECK(tableError < 1e-3, "adaptive linear with the psi table: " << tableError);
+    // On the cubic it is an approximation, better than order-1 quadrature here.
+    const double cubicError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), adaptive), truth);
+    std::cout << "adaptive linear, cubic field: " << cubicError << "\n";
+    HV_CHECK(cubicError < 0.05, "adaptive linear on the cubic: " << cubicError);
+  }
+
+  // Zero extinction: nothing emitted, nothing absorbed.
+  {
+    vtkNew<vtkPiecewiseFunction> zero;
+    zero->AddPoint(0.0, 0.0);
+    zero->AddPoint(1.0, 0.0);
+    property->SetScalarOpacity(zero);
+    tf->Build(property);
+    const hvn::PieceResult<double> r = hvn::IntegrateSegment(c, L, tf->GetView(), Quadrature<double>(4, nodes, weights));
+    HV_CHECK(r.Transmittance == 1.0 && r.Color.x == 0.0, "zero extinction gives " << r.Transmittance);
+  }
+  return EXIT_SUCCESS;
+}

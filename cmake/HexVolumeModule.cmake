@@ -1,0 +1,43 @@
+# Build rules of the HexVolume::HexVolume module (declared by the root vtk.module;
+# see HexVolumeModuleFile.cmake for why this file is included from the build tree).
+get_filename_component(_hv_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+
+# GLM: the numerics are written with GLM so that the C++ reads like the GLSL it mirrors.
+vtk_module_find_package(PACKAGE glm)
+# CGAL (exact predicates, with GMP/MPFR) and TetGen are what the hexahedra-to-tetrahedra
+# comparison filters are built on. They are found here so that a missing package fails at
+# configure time; no target links them until a source that uses them is listed below.
+vtk_module_find_package(PRIVATE PACKAGE CGAL)
+vtk_module_find_package(PRIVATE PACKAGE TetGen)
+
+set(_hv_rendering_classes
+  vtkControlPointTable
+  vtkHexahedralMesh
+  vtkHexahedralReferenceRenderer
+  vtkHexVolumeImageComparison
+  vtkLinearizedTransferFunction
+  vtkPartialPreIntegrationTable
+  vtkPreIntegrationTable3D
+  vtkPremultipliedOverBackground)
+set(_hv_filters_classes
+  vtkHexahedralTestMeshSource)
+
+set(_hv_classes)
+foreach (_hv_class IN LISTS _hv_rendering_classes)
+  list(APPEND _hv_classes "${_hv_root}/Rendering/${_hv_class}")
+endforeach ()
+foreach (_hv_class IN LISTS _hv_filters_classes)
+  list(APPEND _hv_classes "${_hv_root}/Filters/${_hv_class}")
+endforeach ()
+
+vtk_module_add_module(HexVolume::HexVolume
+  CLASSES        ${_hv_classes}
+  SOURCES        "${_hv_root}/Rendering/vtkHexVolumeNumerics.cxx"
+  NOWRAP_HEADERS "${_hv_root}/Rendering/vtkHexVolumeNumerics.h")
+vtk_module_include(HexVolume::HexVolume
+  PUBLIC
+    "$<BUILD_INTERFACE:${_hv_root}/Rendering>"
+    "$<BUILD_INTERFACE:${_hv_root}/Filters>")
+# Public: vtkHexVolumeNumerics.h exposes GLM types (header-only library).
+vtk_module_link(HexVolume::HexVolume PUBLIC glm::glm)
+vtk_module_compile_options(HexVolume::HexVolume PRIVATE -Wall -Wextra)
