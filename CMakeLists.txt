@@ -45,7 +45,7 @@ if (HEXVOLUME_BUILD_PARAVIEW_PLUGIN)
     TARGET            HexVolume::paraview_plugins
     AUTOLOAD          ${hexvolume_plugins})
   set(HEXVOLUME_PLUGIN_DIR
-    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/HexVolume")
+    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/HexVolumePlugin")
 else ()
   find_package(VTK 9.2 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms

@@ -32,6 +32,11 @@
 #include "vtkXMLUnstructuredGridReader.h"
 #include "vtksys/SystemTools.hxx"
 
+#include "vtkLogger.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -70,10 +75,7 @@ public:
       this->FirstError = LastLine(text);
     }
   }
-  void DisplayWarningText(const char* text) override
-  {
-    std::cerr << "hexvolume-render: warning: " << LastLine(text) << "\n";
-  }
+  void DisplayWarningText(const char* text) override { this->Warnings.push_back(LastLine(text)); }
   void DisplayGenericWarningText(const char* text) override { this->DisplayWarningText(text); }
   void DisplayText(const char* text) override { std::cerr << LastLine(text) << "\n"; }
   void DisplayDebugText(const char*) override {}
@@ -84,6 +86,20 @@ public:
     e.swap(this->FirstError);
     return e;
   }
+
+  /// The first warning held back, if any (the likely cause when a reader fails).
+  std::string FirstWarning() const { return this->Warnings.empty() ? std::string() : this->Warnings.front(); }
+
+  /// Print the warnings held back (on success: each is one line).
+  void FlushWarnings()
+  {
+    for (const std::string& w : this->Warnings)
+    {
+      std::cerr << "hexvolume-render: warning: " << w << "\n";
+    }
+    this->Warnings.clear();
+  }
+
 
 private:
   static std::string LastLine(const char* text)
@@ -105,8 +121,44 @@ private:
     return s;
   }
   std::string FirstError;
+  std::vector<std::string> Warnings;
 };
 vtkStandardNewMacro(OneLineOutputWindow);
+
+/**
+ * Silences file descriptor 2 while alive: third-party readers (the Exodus and
+ * NetCDF libraries) print their own diagnostics there, and a failure must come out
+ * as one line. VTK's messages still reach the output window.
+ */
+class QuietStderr
+{
+public:
+  QuietStderr()
+  {
+    std::fflush(stderr);
+    this->Saved = dup(2);
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0)
+    {
+      dup2(null, 2);
+      close(null);
+    }
+  }
+  ~QuietStderr()
+  {
+    std::fflush(stderr);
+    if (this->Saved >= 0)
+    {
+      dup2(this->Saved, 2);
+      close(this->Saved);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+private:
+  int Saved = -1;
+};
 
 //------------------------------------------------------------------------------
 struct Options
@@ -170,6 +222,7 @@ void PrintHelp()
        "  --threads N         threads for the CPU methods (default: all)\n"
        "  --output FILE.png   output image (default hexvolume.png)\n"
        "  --json              print the timings as one JSON object\n"
+       "  --list-methods      print the method names, one per line, and exit\n"
        "  --help              this text\n";
 }
 
@@ -213,6 +266,14 @@ Options ParseArguments(int argc, char* argv[], bool& help)
     {
       help = true;
       return o;
+    }
+    else if (a == "--list-methods")
+    {
+      for (const Method& m : kMethods)
+      {
+        std::cout << m.Name << "\n";
+      }
+      std::exit(0);
     }
     else if (a == "--array")
     {
@@ -405,7 +466,12 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(const std::string& path, OneLineOu
   {
     auto r = vtkSmartPointer<vtkExodusIIReader>::New();
     r->SetFileName(path.c_str());
-    if (!r->CanReadFile(path.c_str()))
+    int canRead = 0;
+    {
+      QuietStderr quiet;
+      canRead = r->CanReadFile(path.c_str());
+    }
+    if (!canRead)
     {
       throw InputError("cannot read '" + path + "': not an Exodus II file");
     }
@@ -421,14 +487,20 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(const std::string& path, OneLineOu
     throw InputError("cannot read '" + path + "': unknown extension '" + ext +
       "' (expected .vtu, .vtk, .vts, .ex2, .exo)");
   }
-  reader->Update();
+  {
+    QuietStderr quiet;
+    reader->Update();
+  }
   const std::string error = messages->TakeError();
   vtkSmartPointer<vtkUnstructuredGrid> grid =
     error.empty() ? ToUnstructured(reader->GetOutputDataObject(0)) : nullptr;
   if (!error.empty() || !grid || grid->GetNumberOfCells() == 0)
   {
-    throw InputError(
-      "cannot read '" + path + "': " + (error.empty() ? std::string("no cells in the file") : error));
+    // A reader that gave up with only a warning: the warning is the reason.
+    const std::string reason = !error.empty() ? error
+      : !messages->FirstWarning().empty()     ? messages->FirstWarning()
+                                              : std::string("no cells in the file");
+    throw InputError("cannot read '" + path + "': " + reason);
   }
   return grid;
 }
@@ -662,6 +734,8 @@ int main(int argc, char* argv[])
 {
   vtkNew<OneLineOutputWindow> messages;
   vtkOutputWindow::SetInstance(messages);
+  // VTK's logger would print every error again, in several lines.
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
   Options o;
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   vtkDataArray* array = nullptr;
@@ -702,6 +776,7 @@ int main(int argc, char* argv[])
     std::cerr << "hexvolume-render: " << e.what() << "\n";
     return kExitBadInput;
   }
+  messages->FlushWarnings();
 
   RenderResult result;
   if (o.Method == "reference")

@@ -102,6 +102,12 @@ public:
   vtkGetMacro(SaddleAmplitude, double);
   vtkSetVectorMacro(FieldCoefficients, double, 8);
   vtkGetVectorMacro(FieldCoefficients, double, 8);
+  /// The same with eight arguments (for ParaView's client-server wrapping).
+  void SetFieldCoefficients(double c0, double c1, double c2, double c3, double c4, double c5, double c6, double c7)
+  {
+    const double c[8] = { c0, c1, c2, c3, c4, c5, c6, c7 };
+    this->SetFieldCoefficients(c);
+  }
   ///@}
 
   ///@{

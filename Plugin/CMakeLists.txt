@@ -1,4 +1,4 @@
-paraview_add_plugin(HexVolume
+paraview_add_plugin(HexVolumePlugin
   VERSION            "${PROJECT_VERSION}"
   MODULES            HexVolume::HexVolume
   MODULE_FILES       "${HEXVOLUME_MODULE_FILE}"

@@ -93,18 +93,25 @@ inline Mat3<T> TrilinearJacobian(const Vec3<T> a[8], const Vec3<T>& p)
 
 /**
  * Invert the geometric map: find p with X(p) = x by Newton's method from `guess`.
- * Returns true when the update fell below `tolerance` (in parametric units) within
- * `maxIterations`; p holds the last iterate either way. A singular Jacobian (a
- * degenerate cell) stops the iteration and returns false.
+ * Converged when a step is at most `tolerance` (parametric units) or the residual
+ * |X(p) - x| is at most `residualTolerance` (world units): in a thin cell roundoff
+ * in the position makes the parametric step stall well above a tight tolerance, while
+ * the point is as exact as the arithmetic allows. Returns false when neither happens
+ * within `maxIterations` or the Jacobian is singular (a degenerate cell); p holds the
+ * last iterate either way.
  */
 template <typename T>
 inline bool InvertTrilinear(const Vec3<T> a[8], const Vec3<T>& x, const Vec3<T>& guess,
-  int maxIterations, T tolerance, Vec3<T>& p)
+  int maxIterations, T tolerance, T residualTolerance, Vec3<T>& p)
 {
   p = guess;
   for (int it = 0; it < maxIterations; ++it)
   {
     const Vec3<T> residual = EvaluateTrilinear(a, p) - x;
+    if (glm::length(residual) <= residualTolerance)
+    {
+      return true;
+    }
     const Mat3<T> jacobian = TrilinearJacobian(a, p);
     const T det = glm::determinant(jacobian);
     if (!(std::abs(det) > T(0)) || !std::isfinite(det))
@@ -118,7 +125,7 @@ inline bool InvertTrilinear(const Vec3<T> a[8], const Vec3<T>& x, const Vec3<T>&
       return true;
     }
   }
-  return false;
+  return glm::length(EvaluateTrilinear(a, p) - x) <= residualTolerance;
 }
 
 //------------------------------------------------------------------------------

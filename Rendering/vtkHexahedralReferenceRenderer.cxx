@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -327,6 +328,17 @@ public:
     }
     hvn::TrilinearCoefficients(x, this->X);
     hvn::TrilinearCoefficients(f, this->F);
+    // Positions are exact to roundoff of the cell's coordinates.
+    double extent = 0.0, magnitude = 0.0;
+    for (int k = 1; k < 8; ++k)
+    {
+      extent = std::max(extent, glm::length(x[k] - x[0]));
+    }
+    for (int k = 0; k < 8; ++k)
+    {
+      magnitude = std::max(magnitude, glm::length(x[k]));
+    }
+    this->ResidualTolerance = 64.0 * std::numeric_limits<double>::epsilon() * std::max(extent, magnitude);
     this->Last = interval.HasP0 ? interval.P0 : (interval.HasP1 ? interval.P1 : Vec3(0.5));
   }
 
@@ -348,8 +360,8 @@ public:
     const Vec3 guess = (in.HasP0 && in.HasP1) ? in.P0 + lambda * (in.P1 - in.P0) : this->Last;
     Vec3 p;
     ++this->Count.Evaluations;
-    if (!hvn::InvertTrilinear(this->X, x, guess, 40, 1e-14, p) &&
-      !hvn::InvertTrilinear(this->X, x, Vec3(0.5), 60, 1e-14, p))
+    if (!hvn::InvertTrilinear(this->X, x, guess, 40, 1e-14, this->ResidualTolerance, p) &&
+      !hvn::InvertTrilinear(this->X, x, Vec3(0.5), 60, 1e-14, this->ResidualTolerance, p))
     {
       ++this->Count.InversionFailures;
       p = guess;
@@ -365,6 +377,7 @@ private:
   Vec3 X[8];
   double F[8];
   Vec3 Last;
+  double ResidualTolerance = 0.0;
   bool Finite;
 };
 
@@ -518,6 +531,7 @@ private:
       const double a = this->Splits[i], b = this->Splits[i + 1];
       if (b > a)
       {
+        this->PanelsLeft = kMaxPanelsPerPiece;
         this->AdaptivePiece(field, a, b, L, budget, this->Panel(field, a, b, L), 0, acc);
       }
     }
@@ -643,8 +657,9 @@ private:
     const Vec3 dc = glm::abs(halves.Color - whole.Color);
     const double error = std::max(std::max(dc.x, std::max(dc.y, dc.z)),
       std::abs(halves.Transmittance - whole.Transmittance));
+    this->PanelsLeft -= 2;
     if (error * acc.Transmittance <= budget * (b - a) || depth >= 40 || !(m > a && m < b) ||
-      acc.Transmittance < this->S.Tolerance * 1e-3)
+      acc.Transmittance < this->S.Tolerance * 1e-3 || this->PanelsLeft <= 0)
     {
       hvn::CompositeFrontToBack(acc, halves);
       return;
@@ -653,9 +668,14 @@ private:
     this->AdaptivePiece(field, m, b, L, budget, right, depth + 1, acc);
   }
 
+  // A piece whose error estimate cannot reach the tolerance (a discontinuity, a
+  // degenerate cell) stops refining after this many panels instead of recursing on.
+  static constexpr int kMaxPanelsPerPiece = 4096;
+
   const Scene& S;
   Counters& Count;
   const SpectralRule& Rule;
+  int PanelsLeft = 0;
   std::vector<vtkIdType> Stack;
   std::vector<CellInterval> Intervals;
   std::vector<FaceHit> Hits;

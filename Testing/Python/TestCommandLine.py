@@ -1,0 +1,91 @@
+"""hexvolume-render: help lists only methods that exist, the default mesh renders to a
+non-empty PNG, --json is machine-readable, and bad input (missing or corrupt files,
+unknown arrays, bad options) exits with status 2 and exactly one line on stderr."""
+import json
+import os
+import subprocess
+import sys
+
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+exe = os.environ["HEXVOLUME_RENDER"]
+bad = os.environ["HEXVOLUME_BAD_DATA_DIR"]
+data = os.environ["HEXVOLUME_DATA_DIR"]
+out = os.environ.get("HEXVOLUME_TEST_OUTPUT_DIR", ".")
+
+
+def fail(message):
+    print("FAIL:", message)
+    sys.exit(1)
+
+
+def run(*args):
+    p = subprocess.run([exe, *args], capture_output=True, text=True, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+# Help: every method named is accepted.
+rc, stdout, _ = run("--help")
+if rc != 0 or "--method" not in stdout:
+    fail("--help failed")
+methods = []
+in_methods = False
+for line in stdout.splitlines():
+    if line.strip().startswith("--method"):
+        in_methods = True
+        continue
+    if in_methods:
+        if line.strip().startswith("--"):
+            break
+        methods.append(line.strip().split(":")[0])
+if not methods or "reference" not in methods:
+    fail("no methods listed: %r" % methods)
+
+# The default mesh, every listed method.
+for method in methods:
+    png = os.path.join(out, "cli-default-%s.png" % method)
+    rc, stdout, stderr = run("--method", method, "--size", "64x48", "--json", "--output", png)
+    if rc != 0:
+        fail("%s: exit %d: %s" % (method, rc, stderr))
+    info = json.loads(stdout)
+    if info["method"] != method or info["width"] != 64 or info["time_per_frame_s"] <= 0:
+        fail("bad JSON: %r" % info)
+    reader = vtkPNGReader()
+    reader.SetFileName(png)
+    reader.Update()
+    image = reader.GetOutput()
+    if image.GetDimensions()[:2] != (64, 48):
+        fail("%s: PNG size %r" % (method, image.GetDimensions()))
+    lit = sum(1 for p in range(64 * 48) if max(image.GetPointData().GetScalars().GetTuple(p)[:3]) > 10)
+    print("%s: %d of %d pixels lit, %.3f s per frame" % (method, lit, 64 * 48, info["time_per_frame_s"]))
+    if lit < 200:
+        fail("%s: image nearly empty (%d lit pixels)" % (method, lit))
+
+# A real file with a named array.
+rc, stdout, stderr = run(os.path.join(data, "disk_out_ref", "disk_out_ref.ex2"), "--array", "Temp",
+                         "--size", "32x32", "--output", os.path.join(out, "cli-disk.png"))
+if rc != 0:
+    fail("disk_out_ref.ex2: exit %d: %s" % (rc, stderr))
+
+# Bad input: status 2, one line on stderr.
+cases = [
+    ("missing file", ["/nonexistent/mesh.vtu"]),
+    ("unknown array", ["--array", "NoSuchArray"]),
+    ("unknown method", ["--method", "magic"]),
+    ("bad size", ["--size", "12"]),
+    ("bad number", ["--zoom", "abc"]),
+    ("unknown option", ["--frobnicate"]),
+    ("missing transfer-function file", ["--tf", "/nonexistent/tf.txt"]),
+]
+for name in sorted(os.listdir(bad)):
+    if name != "README.md":
+        cases.append(("corpus " + name, [os.path.join(bad, name)]))
+for label, args in cases:
+    rc, stdout, stderr = run(*args, "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
+    lines = [l for l in stderr.splitlines() if l.strip()]
+    print("%s: exit %d, stderr %r" % (label, rc, lines))
+    if rc != 2:
+        fail("%s: exit status %d, expected 2" % (label, rc))
+    if len(lines) != 1 or not lines[0].startswith("hexvolume-render: "):
+        fail("%s: expected one line on stderr, got %r" % (label, lines))
+print("OK")
