@@ -80,6 +80,13 @@ else ()
   install(FILES "${HEXVOLUME_PYTHON_DIR}/hexvolume/__init__.py"
     DESTINATION "${HEXVOLUME_PYTHON_DESTINATION}/hexvolume")
 
+  # find_package(HexVolume) from the build tree (-DHexVolume_DIR=build/vtk/lib/cmake/HexVolume)
+  # or from an installation.
+  configure_file(cmake/HexVolumeConfig.cmake.in
+    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/HexVolume/HexVolumeConfig.cmake" @ONLY)
+  install(FILES "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/HexVolume/HexVolumeConfig.cmake"
+    DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/HexVolume")
+
   add_subdirectory(Apps)
 endif ()
 

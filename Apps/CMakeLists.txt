@@ -2,7 +2,7 @@ add_executable(hexvolume-render hexvolume-render.cxx)
 target_link_libraries(hexvolume-render PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
-  VTK::FiltersCore VTK::IOExodus VTK::IOImage VTK::IOLegacy VTK::IOXML
+  VTK::IOImage
   VTK::RenderingCore VTK::vtksys)
 target_compile_options(hexvolume-render PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS hexvolume-render MODULES HexVolume::HexVolume VTK::RenderingCore)

@@ -4,15 +4,11 @@
 // Exit status: 0 on success, 2 on bad arguments or input (one line on stderr),
 // 1 when rendering itself failed.
 
-#include "vtkAppendFilter.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
-#include "vtkCompositeDataIterator.h"
-#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
-#include "vtkDataSetReader.h"
-#include "vtkExodusIIReader.h"
+#include "vtkHexahedralMeshReader.h"
 #include "vtkHexahedralReferenceRenderer.h"
 #include "vtkHexahedralTestMeshSource.h"
 #include "vtkImageData.h"
@@ -28,8 +24,6 @@
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
-#include "vtkXMLStructuredGridReader.h"
-#include "vtkXMLUnstructuredGridReader.h"
 #include "vtksys/SystemTools.hxx"
 
 #include "vtkLogger.h"
@@ -397,36 +391,6 @@ Options ParseArguments(int argc, char* argv[], bool& help)
 }
 
 //------------------------------------------------------------------------------
-// Input: any reader's output appended into one vtkUnstructuredGrid (structured
-// grids become hexahedra, image data voxels; Exodus blocks are merged).
-vtkSmartPointer<vtkUnstructuredGrid> ToUnstructured(vtkDataObject* data)
-{
-  vtkNew<vtkAppendFilter> append;
-  append->MergePointsOn();
-  if (auto* composite = vtkCompositeDataSet::SafeDownCast(data))
-  {
-    vtkSmartPointer<vtkCompositeDataIterator> it;
-    it.TakeReference(composite->NewIterator());
-    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-    {
-      if (auto* ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
-      {
-        append->AddInputData(ds);
-      }
-    }
-  }
-  else if (auto* ds = vtkDataSet::SafeDownCast(data))
-  {
-    append->AddInputData(ds);
-  }
-  if (append->GetNumberOfInputConnections(0) == 0)
-  {
-    return nullptr;
-  }
-  append->Update();
-  return append->GetOutput();
-}
-
 vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(const std::string& path, OneLineOutputWindow* messages)
 {
   if (path.empty())
@@ -435,74 +399,34 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(const std::string& path, OneLineOu
     source->Update();
     return source->GetOutput();
   }
-  if (!vtksys::SystemTools::FileExists(path, true))
+  vtkNew<vtkHexahedralMeshReader> reader;
+  reader->SetFileName(path.c_str());
   {
-    throw InputError("cannot read '" + path + "': no such file");
-  }
-  const std::string ext = vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(path));
-  vtkSmartPointer<vtkAlgorithm> reader;
-  if (ext == ".vtu")
-  {
-    auto r = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
-  else if (ext == ".vts")
-  {
-    auto r = vtkSmartPointer<vtkXMLStructuredGridReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
-  else if (ext == ".vtk")
-  {
-    auto r = vtkSmartPointer<vtkDataSetReader>::New();
-    r->SetFileName(path.c_str());
-    r->ReadAllScalarsOn();
-    r->ReadAllVectorsOn();
-    r->ReadAllFieldsOn();
-    reader = r;
-  }
-  else if (ext == ".ex2" || ext == ".exo" || ext == ".e" || ext == ".g")
-  {
-    auto r = vtkSmartPointer<vtkExodusIIReader>::New();
-    r->SetFileName(path.c_str());
-    int canRead = 0;
-    {
-      QuietStderr quiet;
-      canRead = r->CanReadFile(path.c_str());
-    }
-    if (!canRead)
-    {
-      throw InputError("cannot read '" + path + "': not an Exodus II file");
-    }
-    r->UpdateInformation();
-    r->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
-    r->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ATTRIB, 1);
-    r->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
-    r->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ELEM_CONN, 1);
-    reader = r;
-  }
-  else
-  {
-    throw InputError("cannot read '" + path + "': unknown extension '" + ext +
-      "' (expected .vtu, .vtk, .vts, .ex2, .exo)");
-  }
-  {
-    QuietStderr quiet;
+    QuietStderr quiet; // the Exodus and NetCDF libraries print their own diagnostics
     reader->Update();
   }
-  const std::string error = messages->TakeError();
-  vtkSmartPointer<vtkUnstructuredGrid> grid =
-    error.empty() ? ToUnstructured(reader->GetOutputDataObject(0)) : nullptr;
-  if (!error.empty() || !grid || grid->GetNumberOfCells() == 0)
+  std::string error = messages->TakeError();
+  if (error.empty() && reader->GetOutput()->GetNumberOfCells() > 0)
   {
-    // A reader that gave up with only a warning: the warning is the reason.
-    const std::string reason = !error.empty() ? error
-      : !messages->FirstWarning().empty()     ? messages->FirstWarning()
-                                              : std::string("no cells in the file");
-    throw InputError("cannot read '" + path + "': " + reason);
+    return reader->GetOutput();
   }
-  return grid;
+  // "vtkHexahedralMeshReader: Cannot read 'x': ..." -> "cannot read 'x': ..."
+  const std::string prefix = "vtkHexahedralMeshReader: Cannot read";
+  if (error.compare(0, prefix.size(), prefix) == 0)
+  {
+    error = "cannot read" + error.substr(prefix.size());
+    if (!error.empty() && error.back() == '.')
+    {
+      error.pop_back();
+    }
+    // A reader that gave up with only a warning: the warning says why.
+    if (error.find("no cells in the file") != std::string::npos && !messages->FirstWarning().empty())
+    {
+      error = "cannot read '" + path + "': " + messages->FirstWarning();
+    }
+    throw InputError(error);
+  }
+  throw InputError("cannot read '" + path + "': " + (error.empty() ? std::string("no cells in the file") : error));
 }
 
 /// The scalar array: by name (point data, then cell data) or the active scalars.

@@ -20,6 +20,7 @@ set(_hv_rendering_classes
   vtkPreIntegrationTable3D
   vtkPremultipliedOverBackground)
 set(_hv_filters_classes
+  vtkHexahedralMeshReader
   vtkHexahedralTestMeshSource)
 
 set(_hv_classes)
@@ -41,3 +42,5 @@ vtk_module_include(HexVolume::HexVolume
 # Public: vtkHexVolumeNumerics.h exposes GLM types (header-only library).
 vtk_module_link(HexVolume::HexVolume PUBLIC glm::glm)
 vtk_module_compile_options(HexVolume::HexVolume PRIVATE -Wall -Wextra)
+# dlsym, for the expat workaround in vtkHexahedralMeshReader.
+vtk_module_link(HexVolume::HexVolume PRIVATE ${CMAKE_DL_LIBS})

@@ -6,7 +6,7 @@ set(_hv_python_env
   "HEXVOLUME_BAD_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/../Data/Bad"
   "HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR}"
   "HEXVOLUME_RENDER=$<TARGET_FILE:hexvolume-render>")
-foreach (test IN ITEMS TestPythonPipeline TestCommandLine TestReferenceRealData)
+foreach (test IN ITEMS TestPythonPipeline TestCommandLine TestReferenceRealData TestHexahedralMeshReader)
   add_test(NAME "HexVolume::Python::${test}"
     COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${test}.py")
   set_tests_properties("HexVolume::Python::${test}" PROPERTIES

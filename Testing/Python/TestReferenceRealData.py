@@ -6,8 +6,6 @@ import sys
 
 import vtk  # noqa: F401
 import hexvolume
-from vtkmodules.vtkIOXML import vtkXMLStructuredGridReader, vtkXMLUnstructuredGridReader
-from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.vtkRenderingCore import vtkCamera, vtkColorTransferFunction, vtkVolumeProperty
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 
@@ -19,20 +17,15 @@ def fail(message):
     sys.exit(1)
 
 
-def unstructured(reader):
-    append = vtkAppendFilter()
-    append.SetInputConnection(reader.GetOutputPort())
-    append.Update()
-    return append.GetOutput()
+def read(*path):
+    reader = hexvolume.vtkHexahedralMeshReader()
+    reader.SetFileName(os.path.join(data, *path))
+    reader.Update()
+    return reader.GetOutput()
 
 
-cases = []
-r = vtkXMLStructuredGridReader()
-r.SetFileName(os.path.join(data, "bluntfin", "bluntfin.vts"))
-cases.append(("bluntfin", unstructured(r), "Density"))
-r2 = vtkXMLUnstructuredGridReader()
-r2.SetFileName(os.path.join(data, "disk_out_ref", "disk_out_ref.vtu"))
-cases.append(("disk_out_ref", unstructured(r2), "Temp"))
+cases = [("bluntfin", read("bluntfin", "bluntfin.vts"), "Density"),
+         ("disk_out_ref", read("disk_out_ref", "disk_out_ref.vtu"), "Temp")]
 
 compare = hexvolume.vtkHexVolumeImageComparison()
 for name, grid, array in cases:

@@ -1,0 +1,54 @@
+/**
+ * @class   vtkHexahedralMeshReader
+ * @brief   Read a mesh file as a vtkUnstructuredGrid, whatever VTK format it is in.
+ *
+ * By extension: .vtu, .vts, .vti, .vtr (VTK XML), .vtk (legacy, any dataset type),
+ * .ex2/.exo/.e/.g (Exodus II, all element blocks and nodal/element variables).
+ * Structured grids become hexahedra, image data voxels, multi-block data is merged
+ * into one grid (coincident points merged, so that blocks conform). Errors (missing
+ * file, unknown extension, unreadable or cell-less file) are reported with
+ * vtkErrorMacro and fail the request.
+ *
+ * The XML readers it uses parse without expat's "reparse deferral": Debian 12's
+ * security updates of expat (2.5.0-1+deb12u2 and later) make VTK 9.2's stock XML
+ * readers fail on files with appended data ("junk after document element"); VTK 9.3
+ * disables the deferral the same way.
+ */
+#ifndef vtkHexahedralMeshReader_h
+#define vtkHexahedralMeshReader_h
+
+#include "HexVolumeModule.h" // For export macro
+#include "vtkUnstructuredGridAlgorithm.h"
+
+#include <string> // For the file name
+
+class HEXVOLUME_EXPORT vtkHexahedralMeshReader : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkHexahedralMeshReader* New();
+  vtkTypeMacro(vtkHexahedralMeshReader, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// File to read.
+  vtkSetStdStringFromCharMacro(FileName);
+  vtkGetCharFromStdStringMacro(FileName);
+  ///@}
+
+  /// True if the extension is one this reader handles.
+  static bool IsSupportedExtension(const char* fileName);
+
+protected:
+  vtkHexahedralMeshReader();
+  ~vtkHexahedralMeshReader() override;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  std::string FileName;
+
+private:
+  vtkHexahedralMeshReader(const vtkHexahedralMeshReader&) = delete;
+  void operator=(const vtkHexahedralMeshReader&) = delete;
+};
+
+#endif

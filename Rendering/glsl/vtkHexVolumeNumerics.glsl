@@ -1,0 +1,511 @@
+// Ray-segment numerics of HexVolume, in GLSL: the twin of vtkHexVolumeNumerics.h.
+// Same functions, same names, same steps in the same order (the C++ templates are
+// run in float by the tests to stand in for this file). Included into the shaders
+// at //VTK::HexVolumeNumerics::Dec. Needs, declared by the including shader:
+//   TFNodes (SSBO: per node s, tau, r, g, b), NumberOfNodes,
+//   QuadratureOrder, QuadratureNodes[16], QuadratureWeights[16],
+//   IntegrationMethod (0 quadrature, 1 adaptive linear), PsiTable (SSBO), PsiTableSize.
+
+const int kCornerParametric[24] = int[24](0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,
+  0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1);
+// vtkHexahedron's faces: r=0, r=1, s=0, s=1, t=0, t=1 (outward for positive cells).
+const int kHexFaces[24] = int[24](0, 4, 7, 3, 1, 2, 6, 5, 0, 1, 5, 4, 3, 7, 6, 2,
+  0, 3, 2, 1, 4, 5, 6, 7);
+
+vec3 CornerParametric(int corner)
+{
+  return vec3(float(kCornerParametric[3 * corner]), float(kCornerParametric[3 * corner + 1]),
+    float(kCornerParametric[3 * corner + 2]));
+}
+
+//------------------------------------------------------------------------------
+// Trilinear interpolation
+//------------------------------------------------------------------------------
+void TrilinearCoefficients(float f[8], out float a[8])
+{
+  a[0] = f[0];
+  a[1] = f[1] - f[0];
+  a[2] = f[3] - f[0];
+  a[3] = f[4] - f[0];
+  a[4] = f[2] - f[1] - f[3] + f[0];
+  a[5] = f[5] - f[1] - f[4] + f[0];
+  a[6] = f[7] - f[3] - f[4] + f[0];
+  a[7] = f[6] - f[2] - f[5] - f[7] + f[1] + f[3] + f[4] - f[0];
+}
+
+void TrilinearCoefficientsVec(vec3 f[8], out vec3 a[8])
+{
+  a[0] = f[0];
+  a[1] = f[1] - f[0];
+  a[2] = f[3] - f[0];
+  a[3] = f[4] - f[0];
+  a[4] = f[2] - f[1] - f[3] + f[0];
+  a[5] = f[5] - f[1] - f[4] + f[0];
+  a[6] = f[7] - f[3] - f[4] + f[0];
+  a[7] = f[6] - f[2] - f[5] - f[7] + f[1] + f[3] + f[4] - f[0];
+}
+
+float EvaluateTrilinear(float a[8], vec3 p)
+{
+  return a[0] + a[1] * p.x + a[2] * p.y + a[3] * p.z + a[4] * (p.x * p.y) + a[5] * (p.x * p.z) +
+    a[6] * (p.y * p.z) + a[7] * (p.x * p.y * p.z);
+}
+
+vec3 EvaluateTrilinearVec(vec3 a[8], vec3 p)
+{
+  return a[0] + a[1] * p.x + a[2] * p.y + a[3] * p.z + a[4] * (p.x * p.y) + a[5] * (p.x * p.z) +
+    a[6] * (p.y * p.z) + a[7] * (p.x * p.y * p.z);
+}
+
+mat3 TrilinearJacobian(vec3 a[8], vec3 p)
+{
+  return mat3(a[1] + a[4] * p.y + a[5] * p.z + a[7] * (p.y * p.z),
+    a[2] + a[4] * p.x + a[6] * p.z + a[7] * (p.x * p.z),
+    a[3] + a[5] * p.x + a[6] * p.y + a[7] * (p.x * p.y));
+}
+
+bool InvertTrilinear(vec3 a[8], vec3 x, vec3 guess, int maxIterations, float tolerance,
+  float residualTolerance, out vec3 p)
+{
+  p = guess;
+  for (int it = 0; it < maxIterations; ++it)
+  {
+    vec3 residual = EvaluateTrilinearVec(a, p) - x;
+    if (length(residual) <= residualTolerance)
+    {
+      return true;
+    }
+    mat3 jacobian = TrilinearJacobian(a, p);
+    float det = determinant(jacobian);
+    if (!(abs(det) > 0.0) || isinf(det) || isnan(det))
+    {
+      return false;
+    }
+    vec3 step = inverse(jacobian) * residual;
+    p -= step;
+    if (max(abs(step.x), max(abs(step.y), abs(step.z))) <= tolerance)
+    {
+      return true;
+    }
+  }
+  return length(EvaluateTrilinearVec(a, p) - x) <= residualTolerance;
+}
+
+//------------------------------------------------------------------------------
+// The cubic along a segment (c.x = c0 ... c.w = c3)
+//------------------------------------------------------------------------------
+vec4 CubicAlongSegment(float a[8], vec3 p0, vec3 dp)
+{
+  float r = p0.x, s = p0.y, t = p0.z;
+  float dr = dp.x, ds = dp.y, dt = dp.z;
+  vec4 c;
+  c.x = EvaluateTrilinear(a, p0);
+  c.y = a[1] * dr + a[2] * ds + a[3] * dt + a[4] * (r * ds + s * dr) + a[5] * (r * dt + t * dr) +
+    a[6] * (s * dt + t * ds) + a[7] * (dr * s * t + r * ds * t + r * s * dt);
+  c.z = a[4] * (dr * ds) + a[5] * (dr * dt) + a[6] * (ds * dt) +
+    a[7] * (r * ds * dt + dr * s * dt + dr * ds * t);
+  c.w = a[7] * (dr * ds * dt);
+  return c;
+}
+
+float EvaluateCubic(vec4 c, float lambda)
+{
+  return ((c.w * lambda + c.z) * lambda + c.y) * lambda + c.x;
+}
+
+float EvaluateCubicDerivative(vec4 c, float lambda)
+{
+  return (3.0 * c.w * lambda + 2.0 * c.z) * lambda + c.y;
+}
+
+vec4 ShiftCubic(vec4 c, float lambda0)
+{
+  return vec4(EvaluateCubic(c, lambda0), EvaluateCubicDerivative(c, lambda0),
+    c.z + 3.0 * c.w * lambda0, c.w);
+}
+
+int SolveQuadratic(float A, float B, float C, out vec2 roots)
+{
+  roots = vec2(0.0);
+  if (A == 0.0)
+  {
+    if (B == 0.0)
+    {
+      return 0;
+    }
+    roots.x = -C / B;
+    return 1;
+  }
+  float disc = B * B - 4.0 * A * C;
+  if (disc < 0.0)
+  {
+    return 0;
+  }
+  float sq = sqrt(disc);
+  float q = -0.5 * (B + (B >= 0.0 ? sq : -sq));
+  if (q == 0.0)
+  {
+    roots.x = 0.0;
+    return 1;
+  }
+  float x0 = q / A;
+  float x1 = C / q;
+  roots = vec2(min(x0, x1), max(x0, x1));
+  return x0 == x1 ? 1 : 2;
+}
+
+int CubicCriticalPoints(vec4 c, out vec2 critical)
+{
+  vec2 roots;
+  int n = SolveQuadratic(3.0 * c.w, 2.0 * c.z, c.y, roots);
+  int count = 0;
+  critical = vec2(0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    float root = roots[i];
+    if (root > 0.0 && root < 1.0 && (count == 0 || root > critical[count - 1]))
+    {
+      critical[count++] = root;
+    }
+  }
+  return count;
+}
+
+// Bracketed Newton with the fixed bound of CrossingIterations<float>() = 26.
+float FindCubicCrossing(vec4 c, float lo, float hi, float fLo, float fHi, float value)
+{
+  bool increasing = fHi > fLo;
+  float x = lo + (hi - lo) * ((value - fLo) / (fHi - fLo));
+  x = min(max(x, lo), hi);
+  for (int it = 0; it < 26; ++it)
+  {
+    float g = EvaluateCubic(c, x) - value;
+    if (g == 0.0)
+    {
+      return x;
+    }
+    if ((g < 0.0) == increasing)
+    {
+      lo = x;
+    }
+    else
+    {
+      hi = x;
+    }
+    float mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi))
+    {
+      break;
+    }
+    float slope = EvaluateCubicDerivative(c, x);
+    float newton = slope != 0.0 ? x - g / slope : mid;
+    x = (newton > lo && newton < hi) ? newton : mid;
+  }
+  return x;
+}
+
+//------------------------------------------------------------------------------
+// Transfer function: node i is TFNodes[5 i .. 5 i + 4] = (s, tau, r, g, b)
+//------------------------------------------------------------------------------
+float NodeScalar(int i)
+{
+  return TFNodes[5 * i];
+}
+
+int IntervalStartingAt(float s, bool increasing)
+{
+  // upper_bound (increasing) or lower_bound: first node > s (>= s), minus one.
+  int lo = 0;
+  int hi = NumberOfNodes;
+  while (lo < hi)
+  {
+    int mid = (lo + hi) / 2;
+    bool before = increasing ? (NodeScalar(mid) <= s) : (NodeScalar(mid) < s);
+    if (before)
+    {
+      lo = mid + 1;
+    }
+    else
+    {
+      hi = mid;
+    }
+  }
+  return lo - 1;
+}
+
+struct IntervalLinear
+{
+  float ScalarBase;
+  vec3 KappaBase;
+  vec3 KappaSlope;
+  float TauBase;
+  float TauSlope;
+};
+
+float IntervalTau(IntervalLinear f, float s)
+{
+  return f.TauBase + f.TauSlope * (s - f.ScalarBase);
+}
+
+vec3 IntervalKappa(IntervalLinear f, float s)
+{
+  return f.KappaBase + f.KappaSlope * (s - f.ScalarBase);
+}
+
+IntervalLinear IntervalFunctions(int k)
+{
+  IntervalLinear f;
+  f.ScalarBase = 0.0;
+  f.KappaBase = vec3(0.0);
+  f.KappaSlope = vec3(0.0);
+  f.TauBase = 0.0;
+  f.TauSlope = 0.0;
+  int n = NumberOfNodes;
+  if (n == 0)
+  {
+    return f;
+  }
+  int i0 = min(max(k, 0), n - 1);
+  f.ScalarBase = TFNodes[5 * i0];
+  f.TauBase = TFNodes[5 * i0 + 1];
+  f.KappaBase = vec3(TFNodes[5 * i0 + 2], TFNodes[5 * i0 + 3], TFNodes[5 * i0 + 4]);
+  if (k >= 0 && k < n - 1)
+  {
+    float ds = TFNodes[5 * k + 5] - TFNodes[5 * k];
+    if (ds > 0.0)
+    {
+      vec3 kappaNext = vec3(TFNodes[5 * k + 7], TFNodes[5 * k + 8], TFNodes[5 * k + 9]);
+      f.KappaSlope = (kappaNext - f.KappaBase) / ds;
+      f.TauSlope = (TFNodes[5 * k + 6] - f.TauBase) / ds;
+    }
+  }
+  return f;
+}
+
+//------------------------------------------------------------------------------
+// Integration of one piece
+//------------------------------------------------------------------------------
+struct PieceResult
+{
+  vec3 Color;
+  float Transmittance;
+};
+
+PieceResult EmptyPiece()
+{
+  PieceResult r;
+  r.Color = vec3(0.0);
+  r.Transmittance = 1.0;
+  return r;
+}
+
+void CompositeFrontToBack(inout PieceResult front, PieceResult back)
+{
+  front.Color += front.Transmittance * back.Color;
+  front.Transmittance *= back.Transmittance;
+}
+
+PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  PieceResult result = EmptyPiece();
+  float h = lb - la;
+  if (!(h > 0.0))
+  {
+    return result;
+  }
+  vec4 g = ShiftCubic(c, la);
+  float e0 = tfi.TauBase + tfi.TauSlope * (g.x - tfi.ScalarBase);
+  float e1 = tfi.TauSlope * g.y;
+  float e2 = tfi.TauSlope * g.z;
+  float e3 = tfi.TauSlope * g.w;
+  float depth = L * h * (e0 + h * (e1 / 2.0 + h * (e2 / 3.0 + h * e3 / 4.0)));
+  result.Transmittance = exp(-max(depth, 0.0));
+  if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
+  {
+    return result;
+  }
+  for (int i = 0; i < QuadratureOrder; ++i)
+  {
+    float x = 0.5 * h * (QuadratureNodes[i] + 1.0);
+    float s = EvaluateCubic(g, x);
+    float tau = max(e0 + x * (e1 + x * (e2 + x * e3)), 0.0);
+    float depthToX = L * x * (e0 + x * (e1 / 2.0 + x * (e2 / 3.0 + x * e3 / 4.0)));
+    result.Color += (0.5 * h * L * QuadratureWeights[i] * tau * exp(-max(depthToX, 0.0))) *
+      IntervalKappa(tfi, s);
+  }
+  return result;
+}
+
+PieceResult PartialPreIntegration(vec3 kappaF, vec3 kappaB, float tauF, float tauB, float D, float psi)
+{
+  PieceResult result;
+  float zeta = exp(-D * (tauF + tauB) * 0.5);
+  result.Color = kappaF * (1.0 - psi) + kappaB * (psi - zeta);
+  result.Transmittance = zeta;
+  return result;
+}
+
+float PsiTableCoordinate(float tauD)
+{
+  return 1.0 - 1.0 / sqrt(1.0 + tauD);
+}
+
+float LookupPsi(float tauFrontTimesD, float tauBackTimesD)
+{
+  int size = PsiTableSize;
+  float scale = float(size - 1);
+  float gf = PsiTableCoordinate(max(tauFrontTimesD, 0.0)) * scale;
+  float gb = PsiTableCoordinate(max(tauBackTimesD, 0.0)) * scale;
+  int i0 = min(int(gf), size - 2);
+  int j0 = min(int(gb), size - 2);
+  float u = gf - float(i0);
+  float v = gb - float(j0);
+  float p00 = PsiTable[j0 * size + i0];
+  float p10 = PsiTable[j0 * size + i0 + 1];
+  float p01 = PsiTable[(j0 + 1) * size + i0];
+  float p11 = PsiTable[(j0 + 1) * size + i0 + 1];
+  return (1.0 - v) * ((1.0 - u) * p00 + u * p10) + v * ((1.0 - u) * p01 + u * p11);
+}
+
+PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  if (IntegrationMethod == 0)
+  {
+    return IntegratePieceQuadrature(c, la, lb, L, tfi);
+  }
+  float sF = EvaluateCubic(c, la);
+  float sB = EvaluateCubic(c, lb);
+  float tauF = max(IntervalTau(tfi, sF), 0.0);
+  float tauB = max(IntervalTau(tfi, sB), 0.0);
+  float D = L * (lb - la);
+  if (tauF == 0.0 && tauB == 0.0)
+  {
+    return EmptyPiece();
+  }
+  float psi = LookupPsi(tauF * D, tauB * D);
+  return PartialPreIntegration(IntervalKappa(tfi, sF), IntervalKappa(tfi, sB), tauF, tauB, D, psi);
+}
+
+// ForEachMonotonePiece of the C++, with the visit (integrate and composite) inlined.
+void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, inout PieceResult acc)
+{
+  float fa = EvaluateCubic(c, la);
+  float fb = EvaluateCubic(c, lb);
+  bool increasing = fb >= fa;
+  int k = IntervalStartingAt(fa, increasing);
+  float start = la;
+  if (increasing)
+  {
+    while (k + 1 < NumberOfNodes && NodeScalar(k + 1) < fb)
+    {
+      float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, NodeScalar(k + 1)));
+      CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, IntervalFunctions(k)));
+      start = cross;
+      ++k;
+    }
+  }
+  else
+  {
+    while (k >= 0 && NodeScalar(k) > fb)
+    {
+      float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, NodeScalar(k)));
+      CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, IntervalFunctions(k)));
+      start = cross;
+      --k;
+    }
+  }
+  CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, IntervalFunctions(k)));
+}
+
+// ForEachPiece + IntegrateSegment of the C++.
+PieceResult IntegrateSegment(vec4 c, float L)
+{
+  PieceResult acc = EmptyPiece();
+  if (NumberOfNodes == 0 || !(L > 0.0))
+  {
+    return acc;
+  }
+  vec2 critical;
+  int nc = CubicCriticalPoints(c, critical);
+  float start = 0.0;
+  for (int i = 0; i <= nc; ++i)
+  {
+    float end = i < nc ? critical[i] : 1.0;
+    IntegrateMonotonePiece(c, start, end, L, acc);
+    start = end;
+  }
+  return acc;
+}
+
+//------------------------------------------------------------------------------
+// Ray / bilinear patch intersection; a hit is vec3(t, u, v)
+//------------------------------------------------------------------------------
+int IntersectRayBilinearPatch(vec3 o, vec3 d, vec3 q00, vec3 q10, vec3 q11, vec3 q01, float slack,
+  out vec3 hit0, out vec3 hit1)
+{
+  hit0 = vec3(0.0);
+  hit1 = vec3(0.0);
+  vec3 e10 = q10 - q00;
+  vec3 e11 = q11 - q10;
+  vec3 e00 = q01 - q00;
+  vec3 qn = cross(e10, q01 - q11);
+  vec3 p00 = q00 - o;
+  vec3 p10 = q10 - o;
+  float a = dot(cross(p00, d), e00);
+  float c = dot(qn, d);
+  float b = dot(cross(p10, d), e11) - a - c;
+  vec2 roots;
+  int nroots = SolveQuadratic(c, b, a, roots);
+  int count = 0;
+  for (int i = 0; i < nroots; ++i)
+  {
+    float u = roots[i];
+    if (!(u >= -slack && u <= 1.0 + slack))
+    {
+      continue;
+    }
+    vec3 pa = p00 + u * e10;
+    vec3 pb = e00 + u * (e11 - e00);
+    vec3 n = cross(d, pb);
+    float det = dot(n, n);
+    if (!(det > 0.0))
+    {
+      continue;
+    }
+    vec3 m = cross(n, pa);
+    float v = dot(m, d) / det;
+    if (!(v >= -slack && v <= 1.0 + slack))
+    {
+      continue;
+    }
+    vec3 hit = vec3(dot(m, pb) / det, clamp(u, 0.0, 1.0), clamp(v, 0.0, 1.0));
+    if (count == 0)
+    {
+      hit0 = hit;
+    }
+    else
+    {
+      hit1 = hit;
+    }
+    ++count;
+  }
+  if (count == 2 && hit1.x < hit0.x)
+  {
+    vec3 tmp = hit0;
+    hit0 = hit1;
+    hit1 = tmp;
+  }
+  return count;
+}
+
+vec3 BilinearPatchPoint(vec3 q00, vec3 q10, vec3 q11, vec3 q01, float u, float v)
+{
+  return (1.0 - v) * ((1.0 - u) * q00 + u * q10) + v * ((1.0 - u) * q01 + u * q11);
+}
+
+vec3 BilinearPatchNormal(vec3 q00, vec3 q10, vec3 q11, vec3 q01, float u, float v)
+{
+  vec3 du = (1.0 - v) * (q10 - q00) + v * (q11 - q01);
+  vec3 dv = (1.0 - u) * (q01 - q00) + u * (q11 - q10);
+  return cross(du, dv);
+}
