@@ -13,6 +13,7 @@ vtk_module_find_package(PRIVATE PACKAGE TetGen)
 set(_hv_rendering_classes
   vtkControlPointTable
   vtkHexahedralMesh
+  vtkHexahedralRayCastMapper
   vtkHexahedralReferenceRenderer
   vtkHexVolumeImageComparison
   vtkLinearizedTransferFunction
@@ -31,10 +32,37 @@ foreach (_hv_class IN LISTS _hv_filters_classes)
   list(APPEND _hv_classes "${_hv_root}/Filters/${_hv_class}")
 endforeach ()
 
+# Shaders stay .glsl files; they are embedded as C strings at build time, as VTK does.
+set(_hv_shader_sources)
+set(_hv_shader_headers)
+foreach (_hv_shader IN ITEMS
+    vtkHexahedralRayCastBoundaryFS vtkHexahedralRayCastBoundaryGS vtkHexahedralRayCastBoundaryVS
+    vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveFS vtkHexahedralRayCastResolveVS)
+  vtk_encode_string(
+    INPUT         "${_hv_root}/Rendering/glsl/${_hv_shader}.glsl"
+    EXPORT_SYMBOL "HEXVOLUME_NO_EXPORT"
+    EXPORT_HEADER "HexVolumeModule.h"
+    HEADER_OUTPUT _hv_header
+    SOURCE_OUTPUT _hv_source)
+  list(APPEND _hv_shader_sources "${_hv_source}")
+  list(APPEND _hv_shader_headers "${_hv_header}")
+endforeach ()
+# The GLSL twin of vtkHexVolumeNumerics.h (named apart from the C++ header).
+vtk_encode_string(
+  INPUT         "${_hv_root}/Rendering/glsl/vtkHexVolumeNumerics.glsl"
+  NAME          vtkHexVolumeNumericsGLSL
+  EXPORT_SYMBOL "HEXVOLUME_NO_EXPORT"
+  EXPORT_HEADER "HexVolumeModule.h"
+  HEADER_OUTPUT _hv_header
+  SOURCE_OUTPUT _hv_source)
+list(APPEND _hv_shader_sources "${_hv_source}")
+list(APPEND _hv_shader_headers "${_hv_header}")
+
 vtk_module_add_module(HexVolume::HexVolume
-  CLASSES        ${_hv_classes}
-  SOURCES        "${_hv_root}/Rendering/vtkHexVolumeNumerics.cxx"
-  NOWRAP_HEADERS "${_hv_root}/Rendering/vtkHexVolumeNumerics.h")
+  CLASSES         ${_hv_classes}
+  SOURCES         "${_hv_root}/Rendering/vtkHexVolumeNumerics.cxx" ${_hv_shader_sources}
+  NOWRAP_HEADERS  "${_hv_root}/Rendering/vtkHexVolumeNumerics.h"
+  PRIVATE_HEADERS ${_hv_shader_headers})
 vtk_module_include(HexVolume::HexVolume
   PUBLIC
     "$<BUILD_INTERFACE:${_hv_root}/Rendering>"

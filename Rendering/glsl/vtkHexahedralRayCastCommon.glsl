@@ -1,0 +1,117 @@
+// Declarations shared by the passes of vtkHexahedralRayCastMapper.
+// Mesh data (uploaded once, std430 shader storage), model coordinates relative to
+// the mesh centre:
+layout(std430, binding = 0) readonly buffer PointsBuffer { float Points[]; };
+// 8 point ids per cell; in the first id, bit 31 marks a cell written with
+// left-handed ordering and bit 30 a cell of zero volume.
+layout(std430, binding = 1) readonly buffer CellsBuffer { uint Cells[]; };
+// 6 per cell: (neighbour << 3) | neighbour's face, or -1 on the boundary.
+layout(std430, binding = 2) readonly buffer NeighborsBuffer { int Neighbors[]; };
+layout(std430, binding = 3) readonly buffer ScalarsBuffer { float Scalars[]; };
+layout(std430, binding = 4) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
+layout(std430, binding = 5) readonly buffer PsiBuffer { float PsiTable[]; };
+layout(std430, binding = 6) readonly buffer BoundaryBuffer { uint BoundaryFaces[]; };
+// Per frame: the per-pixel lists of boundary crossings (t, cell face | entering << 31,
+// next + 1), their heads (0 = empty), and counters (fragments, lost rays, truncated
+// lists, step limit hits).
+layout(std430, binding = 7) coherent buffer FragmentBuffer { uint Fragments[]; };
+layout(std430, binding = 8) coherent buffer CounterBuffer { uint Counters[]; };
+layout(r32ui, binding = 0) coherent uniform uimage2D Heads;
+
+uniform int NumberOfNodes;
+uniform int IntegrationMethod;
+uniform int QuadratureOrder;
+uniform float QuadratureNodes[16];
+uniform float QuadratureWeights[16];
+uniform int PsiTableSize;
+uniform mat4 ModelToNDC;
+uniform mat4 NDCToModel;
+uniform mat3 ModelToWorldLinear;
+uniform vec4 Viewport; // lower-left x, y and size in window pixels
+uniform int CellScalars;
+uniform int FragmentCapacity;
+uniform int MaxSteps;
+uniform float PatchSlack;
+
+const uint kIdMask = 0x3FFFFFFFu;
+const uint kEnteringBit = 0x80000000u;
+
+//VTK::HexVolumeNumerics::Dec
+
+// The ray of a pixel centre, in centred model coordinates: o at the near plane
+// (t = 0), o + d at the far plane (t = 1).
+void PixelRay(vec2 fragCoord, out vec3 o, out vec3 d)
+{
+  vec2 ndc = 2.0 * (fragCoord - Viewport.xy) / Viewport.zw - 1.0;
+  vec4 nearPoint = NDCToModel * vec4(ndc, -1.0, 1.0);
+  vec4 farPoint = NDCToModel * vec4(ndc, 1.0, 1.0);
+  o = nearPoint.xyz / nearPoint.w;
+  d = farPoint.xyz / farPoint.w - o;
+}
+
+struct Cell
+{
+  uint Ids[8];
+  vec3 X[8];
+  float Orientation; // +1, -1 (left-handed), 0 (no volume)
+};
+
+Cell LoadCell(uint cell)
+{
+  Cell c;
+  uint first = Cells[8u * cell];
+  c.Orientation = (first & 0x40000000u) != 0u ? 0.0 : ((first & 0x80000000u) != 0u ? -1.0 : 1.0);
+  for (int k = 0; k < 8; ++k)
+  {
+    uint id = Cells[8u * cell + uint(k)] & kIdMask;
+    c.Ids[k] = id;
+    c.X[k] = vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
+  }
+  return c;
+}
+
+// A face in canonical vertex order (from the smallest global point id towards its
+// smaller neighbour): both cells sharing it compute it with the same arithmetic.
+struct Face
+{
+  vec3 Q[4];  // q00, q10, q11, q01
+  vec3 P[4];  // parametric coordinates of those corners in the cell
+  bool Reversed;
+};
+
+Face CellFace(Cell c, int face)
+{
+  uint ids[4];
+  for (int k = 0; k < 4; ++k)
+  {
+    ids[k] = c.Ids[kHexFaces[4 * face + k]];
+  }
+  int first = 0;
+  for (int k = 1; k < 4; ++k)
+  {
+    if (ids[k] < ids[first])
+    {
+      first = k;
+    }
+  }
+  Face f;
+  f.Reversed = ids[(first + 3) % 4] < ids[(first + 1) % 4];
+  for (int k = 0; k < 4; ++k)
+  {
+    int local = f.Reversed ? (first - k + 4) % 4 : (first + k) % 4;
+    int corner = kHexFaces[4 * face + local];
+    f.Q[k] = c.X[corner];
+    f.P[k] = CornerParametric(corner);
+  }
+  return f;
+}
+
+int IntersectFace(vec3 o, vec3 d, Face f, out vec3 hit0, out vec3 hit1)
+{
+  return IntersectRayBilinearPatch(o, d, f.Q[0], f.Q[1], f.Q[2], f.Q[3], PatchSlack, hit0, hit1);
+}
+
+vec3 FaceParametric(Face f, vec2 uv)
+{
+  return BilinearPatchPoint(f.P[0], f.P[1], f.P[2], f.P[3], uv.x, uv.y);
+}

@@ -1,0 +1,258 @@
+#version 450 core
+// Resolve pass: per pixel, sort the boundary crossings, then for every entry into the
+// mesh walk the ray from cell to cell through the face adjacency (exit = nearest
+// bilinear-patch hit beyond the entry), integrating each cell segment, until the ray
+// leaves the mesh; the next entry beyond that point continues it (non-convex meshes).
+// A ray whose first crossing leaves the mesh starts inside it (camera or near plane
+// inside): its first cell is found by walking back from that crossing.
+
+//VTK::HexahedralRayCastCommon::Dec
+
+uniform sampler2D DepthTexture;
+uniform int UseDepthTexture;
+uniform float MinimumTransmittance;
+uniform float CrossingTolerance;
+
+layout(location = 0) out vec4 fragOutput0;
+
+const int kMaxCrossings = 64;
+
+// The scalar field of a cell along the segment p0 -> p1 (parametric), as a cubic.
+bool SegmentCubic(uint cell, Cell c, vec3 p0, vec3 p1, out vec4 cubic)
+{
+  if (CellScalars != 0)
+  {
+    float s = Scalars[cell];
+    cubic = vec4(s, 0.0, 0.0, 0.0);
+    return !(isnan(s) || isinf(s));
+  }
+  float f[8];
+  bool finite = true;
+  for (int k = 0; k < 8; ++k)
+  {
+    f[k] = Scalars[c.Ids[k]];
+    finite = finite && !(isnan(f[k]) || isinf(f[k]));
+  }
+  float a[8];
+  TrilinearCoefficients(f, a);
+  cubic = CubicAlongSegment(a, p0, p1 - p0);
+  return finite;
+}
+
+// Nearest crossing out of the cell beyond t0 (forward), or into it before t0
+// (backward). Crossings within CrossingTolerance of t0 count (a ray through an edge
+// may hit the next face a rounding error before t0); the direction test (leaving
+// forward, entering backward) keeps them from sending the ray back. The face the ray
+// came through counts only for its other hit: a curved face can be crossed twice.
+// Returns the face, or -1.
+int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, out vec3 best, out Face bestFace)
+{
+  int bestIndex = -1;
+  best = vec3(forward ? 1e30 : -1e30, 0.0, 0.0);
+  for (int f = 0; f < 6; ++f)
+  {
+    Face face = CellFace(c, f);
+    vec3 hits[2];
+    int n = IntersectFace(o, d, face, hits[0], hits[1]);
+    float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
+    float slack = f == entryFace ? -CrossingTolerance : CrossingTolerance;
+    for (int i = 0; i < n; ++i)
+    {
+      vec3 h = hits[i];
+      bool candidate = forward ? (h.x >= t0 - slack && h.x < best.x) : (h.x <= t0 + slack && h.x > best.x);
+      if (!candidate)
+      {
+        continue;
+      }
+      float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
+      if (forward ? facing >= 0.0 : facing <= 0.0)
+      {
+        best = h;
+        bestIndex = f;
+        bestFace = face;
+      }
+    }
+  }
+  if (bestIndex >= 0)
+  {
+    best.x = forward ? max(best.x, t0) : min(best.x, t0);
+  }
+  return bestIndex;
+}
+
+// Walk and integrate from (cell, entryFace, t0, p0) until the ray leaves the mesh,
+// reaches tMax or becomes opaque. Returns the ray parameter where it stopped.
+float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, float worldLength,
+  float tMax, inout PieceResult acc)
+{
+  for (int step = 0; step < MaxSteps; ++step)
+  {
+    Cell c = LoadCell(cell);
+    vec3 exitHit;
+    Face exitFace;
+    int face = NextCrossing(c, entryFace, o, d, t0, true, exitHit, exitFace);
+    if (face < 0)
+    {
+      atomicAdd(Counters[1], 1u); // lost ray: no exit found
+      return t0;
+    }
+    float t1 = exitHit.x;
+    vec3 p1 = FaceParametric(exitFace, exitHit.yz);
+    bool clipped = t1 > tMax;
+    if (clipped)
+    {
+      // Stop at the opaque geometry (or far plane) inside this cell.
+      p1 = mix(p0, p1, (tMax - t0) / max(t1 - t0, 1e-30));
+      t1 = tMax;
+    }
+    vec4 cubic;
+    if (SegmentCubic(cell, c, p0, p1, cubic))
+    {
+      CompositeFrontToBack(acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
+    }
+    if (clipped || acc.Transmittance <= MinimumTransmittance)
+    {
+      return tMax;
+    }
+    int neighbor = Neighbors[6u * cell + uint(face)];
+    if (neighbor < 0)
+    {
+      return t1; // left the mesh
+    }
+    uint next = uint(neighbor) >> 3;
+    entryFace = neighbor & 7;
+    // The shared face in canonical order gives the same (u, v) from both sides.
+    p0 = FaceParametric(CellFace(LoadCell(next), entryFace), exitHit.yz);
+    cell = next;
+    t0 = t1;
+  }
+  atomicAdd(Counters[3], 1u);
+  return t0;
+}
+
+// The ray starts inside the mesh; its first crossing (t, cell, face) leaves it. Walk
+// backwards to the cell containing the ray origin and its parametric coordinates.
+bool LocateOrigin(uint cell, int face, float t, vec3 o, vec3 d, out uint originCell, out vec3 origin)
+{
+  for (int step = 0; step < MaxSteps; ++step)
+  {
+    Cell c = LoadCell(cell);
+    vec3 hit;
+    Face previousFace;
+    int previous = NextCrossing(c, face, o, d, t, false, hit, previousFace);
+    if (previous < 0 || hit.x <= 0.0)
+    {
+      // The origin lies in this cell: invert the trilinear map there.
+      vec3 a[8];
+      TrilinearCoefficientsVec(c.X, a);
+      float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+      originCell = cell;
+      InvertTrilinear(a, o, vec3(0.5), 12, 1e-6, 1e-6 * size, origin);
+      origin = clamp(origin, vec3(0.0), vec3(1.0));
+      return true;
+    }
+    int neighbor = Neighbors[6u * cell + uint(previous)];
+    if (neighbor < 0)
+    {
+      return false; // the origin is outside the mesh after all
+    }
+    cell = uint(neighbor) >> 3;
+    face = neighbor & 7;
+    t = hit.x;
+  }
+  return false;
+}
+
+void main()
+{
+  ivec2 pixel = ivec2(gl_FragCoord.xy - Viewport.xy);
+  uint node = imageLoad(Heads, pixel).x;
+  if (node == 0u)
+  {
+    discard;
+  }
+  // The pixel's crossings, sorted by t (insertion sort; lists are short).
+  float crossingT[kMaxCrossings];
+  uint crossingFace[kMaxCrossings];
+  int n = 0;
+  bool truncated = false;
+  while (node != 0u)
+  {
+    uint i = node - 1u;
+    float t = uintBitsToFloat(Fragments[3u * i]);
+    uint cellFace = Fragments[3u * i + 1u];
+    node = Fragments[3u * i + 2u];
+    if (n == kMaxCrossings)
+    {
+      truncated = true;
+      continue;
+    }
+    int j = n++;
+    while (j > 0 && crossingT[j - 1] > t)
+    {
+      crossingT[j] = crossingT[j - 1];
+      crossingFace[j] = crossingFace[j - 1];
+      --j;
+    }
+    crossingT[j] = t;
+    crossingFace[j] = cellFace;
+  }
+  if (truncated)
+  {
+    atomicAdd(Counters[2], 1u);
+  }
+
+  vec3 o, d;
+  PixelRay(gl_FragCoord.xy, o, d);
+  float worldLength = length(ModelToWorldLinear * d);
+  float tMax = 1.0;
+  if (UseDepthTexture != 0)
+  {
+    float depth = texelFetch(DepthTexture, pixel, 0).r;
+    if (depth < 1.0)
+    {
+      vec2 ndc = 2.0 * (gl_FragCoord.xy - Viewport.xy) / Viewport.zw - 1.0;
+      vec4 p = NDCToModel * vec4(ndc, 2.0 * depth - 1.0, 1.0);
+      tMax = clamp(dot(p.xyz / p.w - o, d) / dot(d, d), 0.0, 1.0);
+    }
+  }
+
+  PieceResult acc = EmptyPiece();
+  float tCurrent = 0.0;
+  if ((crossingFace[0] & kEnteringBit) == 0u)
+  {
+    uint cellFace = crossingFace[0];
+    uint cell;
+    vec3 origin;
+    if (LocateOrigin(cellFace >> 3, int(cellFace & 7u), crossingT[0], o, d, cell, origin))
+    {
+      tCurrent = Traverse(cell, -1, 0.0, origin, o, d, worldLength, tMax, acc);
+    }
+  }
+  for (int k = 0; k < n && tCurrent < tMax && acc.Transmittance > MinimumTransmittance; ++k)
+  {
+    uint cellFace = crossingFace[k];
+    if ((cellFace & kEnteringBit) == 0u || crossingT[k] < tCurrent)
+    {
+      continue; // a crossing out of the mesh, or one already passed
+    }
+    cellFace &= ~kEnteringBit;
+    uint cell = cellFace >> 3;
+    int face = int(cellFace & 7u);
+    // (u, v) of the entry on its face: the hit closest to the recorded t.
+    Face entry = CellFace(LoadCell(cell), face);
+    vec3 hits[2];
+    int nh = IntersectFace(o, d, entry, hits[0], hits[1]);
+    if (nh == 0)
+    {
+      continue;
+    }
+    vec3 h = (nh == 2 && abs(hits[1].x - crossingT[k]) < abs(hits[0].x - crossingT[k])) ? hits[1] : hits[0];
+    if (h.x >= tMax)
+    {
+      break;
+    }
+    tCurrent = Traverse(cell, face, h.x, FaceParametric(entry, h.yz), o, d, worldLength, tMax, acc);
+  }
+  fragOutput0 = vec4(acc.Color, 1.0 - acc.Transmittance);
+}

@@ -1,0 +1,7 @@
+#version 450 core
+// Resolve pass: one triangle covering the viewport.
+void main()
+{
+  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(2.0 * corner - 1.0, 0.0, 1.0);
+}
