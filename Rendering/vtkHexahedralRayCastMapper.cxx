@@ -649,8 +649,8 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     impl.BindBuffers();
     state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     state->vtkglDisable(GL_BLEND);
-    // Fragments where the pixel centre is covered, the ray the shader intersects:
-    // with multisampling on, a sliver face could cover the centre but no sample.
+    // Fragments where the pixel centre is covered (the ray the shader intersects),
+    // not where some multisample position is.
     state->vtkglDisable(GL_MULTISAMPLE);
     glBindVertexArray(impl.VertexArray);
     glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(impl.NumberOfBoundaryFaces));

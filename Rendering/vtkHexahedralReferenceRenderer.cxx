@@ -391,11 +391,12 @@ public:
   {
   }
 
-  /// The ray o + t d, t in [0, 1] (near to far plane), o relative to the mesh centre.
-  Result Trace(const Vec3& o, const Vec3& d)
+  /// The ray o + t d, t in [0, tMax] (t = 0 near plane, 1 far plane), o relative to the mesh centre.
+  Result Trace(const Vec3& o, const Vec3& d, double tMax)
   {
     this->Intervals.clear();
-    this->S.BVH->Traverse(o, d, 0.0, 1.0, this->Stack, [&](vtkIdType cell) { this->AddCell(cell, o, d); });
+    this->TMax = tMax;
+    this->S.BVH->Traverse(o, d, 0.0, tMax, this->Stack, [&](vtkIdType cell) { this->AddCell(cell, o, d); });
     std::sort(this->Intervals.begin(), this->Intervals.end());
     const double rayLength = glm::length(d);
     double inside = 0.0;
@@ -489,9 +490,9 @@ private:
   {
     in.Cell = cell;
     in.HasP0 = in.T0 >= 0.0;
-    in.HasP1 = in.T1 <= 1.0;
+    in.HasP1 = in.T1 <= this->TMax;
     in.T0 = std::max(in.T0, 0.0);
-    in.T1 = std::min(in.T1, 1.0);
+    in.T1 = std::min(in.T1, this->TMax);
     if (in.T1 > in.T0)
     {
       this->Intervals.push_back(in);
@@ -676,6 +677,7 @@ private:
   Counters& Count;
   const SpectralRule& Rule;
   int PanelsLeft = 0;
+  double TMax = 1.0;
   std::vector<vtkIdType> Stack;
   std::vector<CellInterval> Intervals;
   std::vector<FaceHit> Hits;
@@ -700,6 +702,7 @@ struct vtkHexahedralReferenceRenderer::Cache
 vtkStandardNewMacro(vtkHexahedralReferenceRenderer);
 vtkCxxSetObjectMacro(vtkHexahedralReferenceRenderer, VolumeProperty, vtkVolumeProperty);
 vtkCxxSetObjectMacro(vtkHexahedralReferenceRenderer, Camera, vtkCamera);
+vtkCxxSetObjectMacro(vtkHexahedralReferenceRenderer, DepthImage, vtkImageData);
 
 vtkHexahedralReferenceRenderer::vtkHexahedralReferenceRenderer()
   : MeshCache(new Cache)
@@ -714,6 +717,7 @@ vtkHexahedralReferenceRenderer::~vtkHexahedralReferenceRenderer()
 {
   this->SetVolumeProperty(nullptr);
   this->SetCamera(nullptr);
+  this->SetDepthImage(nullptr);
 }
 
 vtkMTimeType vtkHexahedralReferenceRenderer::GetMTime()
@@ -726,6 +730,10 @@ vtkMTimeType vtkHexahedralReferenceRenderer::GetMTime()
   if (this->Camera)
   {
     t = std::max(t, this->Camera->GetMTime());
+  }
+  if (this->DepthImage)
+  {
+    t = std::max(t, this->DepthImage->GetMTime());
   }
   return t;
 }
@@ -834,6 +842,33 @@ int vtkHexahedralReferenceRenderer::RequestData(
     return Vec3(out[0] / out[3] - center[0], out[1] / out[3] - center[1], out[2] / out[3] - center[2]);
   };
 
+  vtkDataArray* depth = nullptr;
+  if (this->DepthImage)
+  {
+    int dims[3];
+    this->DepthImage->GetDimensions(dims);
+    depth = this->DepthImage->GetPointData()->GetScalars();
+    if (!depth || dims[0] != width || dims[1] != height)
+    {
+      vtkErrorMacro("The depth image must have scalars and " << width << " x " << height << " pixels.");
+      return 0;
+    }
+  }
+  // Ray parameter of window depth z at NDC (x, y): the point's projection on the ray.
+  auto depthLimit = [&](double x, double y, const Vec3& nearPoint, const Vec3& dir, vtkIdType pixel) {
+    if (!depth)
+    {
+      return 1.0;
+    }
+    const double z = depth->GetComponent(pixel, 0);
+    if (!(z < 1.0))
+    {
+      return 1.0;
+    }
+    const Vec3 p = unproject(x, y, 2.0 * z - 1.0);
+    return std::min(std::max(glm::dot(p - nearPoint, dir) / glm::dot(dir, dir), 0.0), 1.0);
+  };
+
   const double start = vtkTimerLog::GetUniversalTime();
   float* rgba = pixels->GetPointer(0);
   Counters total;
@@ -851,7 +886,8 @@ int vtkHexahedralReferenceRenderer::RequestData(
           const double y = 2.0 * (j + 0.5) / height - 1.0;
           const Vec3 nearPoint = unproject(x, y, -1.0);
           const Vec3 farPoint = unproject(x, y, 1.0);
-          const Result r = tracer.Trace(nearPoint, farPoint - nearPoint);
+          const double tMax = depthLimit(x, y, nearPoint, farPoint - nearPoint, j * width + i);
+          const Result r = tracer.Trace(nearPoint, farPoint - nearPoint, tMax);
           float* px = rgba + 4 * (static_cast<size_t>(j) * width + i);
           px[0] = static_cast<float>(r.Color.x);
           px[1] = static_cast<float>(r.Color.y);

@@ -35,6 +35,7 @@
 #include <memory> // For the cache
 
 class vtkCamera;
+class vtkImageData;
 class vtkVolumeProperty;
 
 class HEXVOLUME_EXPORT vtkHexahedralReferenceRenderer : public vtkImageAlgorithm
@@ -54,6 +55,16 @@ public:
   /// The camera whose rays are traced (its clipping range bounds them).
   void SetCamera(vtkCamera* camera);
   vtkGetObjectMacro(Camera, vtkCamera);
+  ///@}
+
+  ///@{
+  /**
+   * Optional window depth per pixel, as an OpenGL depth buffer holds it (values in
+   * [0, 1], 1 = nothing drawn; one component, ImageSize pixels): rays stop there, as
+   * they stop at opaque geometry in a render window. Null (default): no limit.
+   */
+  void SetDepthImage(vtkImageData* depth);
+  vtkGetObjectMacro(DepthImage, vtkImageData);
   ///@}
 
   ///@{
@@ -101,6 +112,7 @@ protected:
 
   vtkVolumeProperty* VolumeProperty = nullptr;
   vtkCamera* Camera = nullptr;
+  vtkImageData* DepthImage = nullptr;
   int ImageSize[2] = { 256, 256 };
   double ErrorTolerance = 1e-6;
   int NumberOfThreads = 0;

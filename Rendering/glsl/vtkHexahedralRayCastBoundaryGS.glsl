@@ -1,8 +1,11 @@
 #version 450 core
-// Boundary pass: cover the screen footprint of a boundary face. The bilinear patch
-// lies in the convex hull of its four corners, so its projection lies in the hull of
-// the projected corners: two triangles when the projected quad is convex, else all
-// four corner triangles (their union is the hull; duplicates are dropped later).
+// Boundary pass: cover every pixel whose centre ray may hit the boundary face. The
+// bilinear patch lies in the convex hull of its corners, so its projection lies in the
+// screen bounding box of the projected corners; the box is grown by one pixel so that a
+// ray through an edge shared by two faces reaches the fragment shader of both (the
+// rasteriser's rounding decides edge pixels differently from the exact intersection,
+// which then picks the face). A face reaching behind the camera is drawn as the four
+// triangles of its corners instead, which GL clips.
 layout(points) in;
 layout(triangle_strip, max_vertices = 12) out;
 flat in uint vBoundaryFace[];
@@ -37,30 +40,25 @@ void main()
     p[k] = ModelToNDC * vec4(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u], 1.0);
     inFront = inFront && p[k].w > 0.0;
   }
-  bool convex = false;
-  if (inFront)
+  if (!inFront)
   {
-    vec2 s[4];
-    for (int k = 0; k < 4; ++k)
-    {
-      s[k] = p[k].xy / p[k].w;
-    }
-    float signs = 0.0;
-    convex = true;
-    for (int k = 0; k < 4; ++k)
-    {
-      vec2 e0 = s[(k + 1) % 4] - s[k];
-      vec2 e1 = s[(k + 2) % 4] - s[(k + 1) % 4];
-      float z = e0.x * e1.y - e0.y * e1.x;
-      convex = convex && z != 0.0 && (signs == 0.0 || sign(z) == signs);
-      signs = sign(z);
-    }
-  }
-  EmitTriangle(p[0], p[1], p[2], cellFace);
-  EmitTriangle(p[0], p[2], p[3], cellFace);
-  if (!convex)
-  {
+    EmitTriangle(p[0], p[1], p[2], cellFace);
+    EmitTriangle(p[0], p[2], p[3], cellFace);
     EmitTriangle(p[0], p[1], p[3], cellFace);
     EmitTriangle(p[1], p[2], p[3], cellFace);
+    return;
   }
+  vec2 lo = vec2(1e30);
+  vec2 hi = vec2(-1e30);
+  for (int k = 0; k < 4; ++k)
+  {
+    vec2 s = p[k].xy / p[k].w;
+    lo = min(lo, s);
+    hi = max(hi, s);
+  }
+  vec2 pixel = 2.0 / Viewport.zw; // one pixel in NDC
+  lo -= pixel;
+  hi += pixel;
+  EmitTriangle(vec4(lo.x, lo.y, 0.0, 1.0), vec4(hi.x, lo.y, 0.0, 1.0), vec4(hi.x, hi.y, 0.0, 1.0), cellFace);
+  EmitTriangle(vec4(lo.x, lo.y, 0.0, 1.0), vec4(hi.x, hi.y, 0.0, 1.0), vec4(lo.x, hi.y, 0.0, 1.0), cellFace);
 }

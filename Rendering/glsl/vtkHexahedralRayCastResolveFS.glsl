@@ -44,10 +44,16 @@ bool SegmentCubic(uint cell, Cell c, vec3 p0, vec3 p1, out vec4 cubic)
 // may hit the next face a rounding error before t0); the direction test (leaving
 // forward, entering backward) keeps them from sending the ray back. The face the ray
 // came through counts only for its other hit: a curved face can be crossed twice.
-// Returns the face, or -1.
+// If nothing qualifies, the nearest crossing in the right direction on the wrong side
+// of t0 (up to 1e3 CrossingTolerance) is taken, clamped to t0: a ray that only grazes
+// an edge of the cell leaves where it entered, give or take rounding. Returns the
+// face, or -1.
 int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, out vec3 best, out Face bestFace)
 {
   int bestIndex = -1;
+  int fallbackIndex = -1;
+  vec3 fallback = vec3(forward ? -1e30 : 1e30, 0.0, 0.0);
+  Face fallbackFace;
   best = vec3(forward ? 1e30 : -1e30, 0.0, 0.0);
   for (int f = 0; f < 6; ++f)
   {
@@ -59,19 +65,32 @@ int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, 
     for (int i = 0; i < n; ++i)
     {
       vec3 h = hits[i];
-      bool candidate = forward ? (h.x >= t0 - slack && h.x < best.x) : (h.x <= t0 + slack && h.x > best.x);
-      if (!candidate)
+      float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
+      if (!(forward ? facing >= 0.0 : facing <= 0.0))
       {
         continue;
       }
-      float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
-      if (forward ? facing >= 0.0 : facing <= 0.0)
+      bool candidate = forward ? (h.x >= t0 - slack && h.x < best.x) : (h.x <= t0 + slack && h.x > best.x);
+      if (candidate)
       {
         best = h;
         bestIndex = f;
         bestFace = face;
       }
+      else if (f != entryFace && (forward ? h.x > fallback.x : h.x < fallback.x) &&
+        abs(h.x - t0) <= 1e3 * CrossingTolerance)
+      {
+        fallback = h;
+        fallbackIndex = f;
+        fallbackFace = face;
+      }
     }
+  }
+  if (bestIndex < 0 && fallbackIndex >= 0)
+  {
+    best = fallback;
+    bestIndex = fallbackIndex;
+    bestFace = fallbackFace;
   }
   if (bestIndex >= 0)
   {
@@ -93,7 +112,13 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
     int face = NextCrossing(c, entryFace, o, d, t0, true, exitHit, exitFace);
     if (face < 0)
     {
-      atomicAdd(Counters[1], 1u); // lost ray: no exit found
+      // No way out. Right at a boundary entry this is an entry the exact test
+      // accepted within its slack on the wrong side of an edge; the face on the right
+      // side has its own entry at the same t, tried next. Further in, the ray is lost.
+      if (step > 0)
+      {
+        atomicAdd(Counters[1], 1u);
+      }
       return t0;
     }
     float t1 = exitHit.x;
@@ -232,7 +257,7 @@ void main()
   for (int k = 0; k < n && tCurrent < tMax && acc.Transmittance > MinimumTransmittance; ++k)
   {
     uint cellFace = crossingFace[k];
-    if ((cellFace & kEnteringBit) == 0u || crossingT[k] < tCurrent)
+    if ((cellFace & kEnteringBit) == 0u || crossingT[k] < tCurrent - CrossingTolerance)
     {
       continue; // a crossing out of the mesh, or one already passed
     }

@@ -7,6 +7,7 @@ set(hexvolume_cxx_tests
   TestBilinearPatch.cxx
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
+  TestHexahedralRayCastMapperAccuracy.cxx
   TestHexahedralTestMeshSource.cxx
   TestImageComparison.cxx
   TestLinearizedTransferFunction.cxx
@@ -18,7 +19,7 @@ set(hexvolume_cxx_tests
   TestSegmentIntegration.cxx
   TestSegmentSplitting.cxx)
 # Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
-set(hexvolume_window_tests TestHexahedralTestMeshSource)
+set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
@@ -26,7 +27,7 @@ add_executable(HexVolumeCxxTests ${hexvolume_cxx_sources})
 target_link_libraries(HexVolumeCxxTests PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
-  VTK::FiltersGeometry VTK::InteractionStyle VTK::RenderingCore
+  VTK::FiltersGeometry VTK::InteractionStyle VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
 target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS HexVolumeCxxTests

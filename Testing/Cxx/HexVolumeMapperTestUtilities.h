@@ -1,0 +1,215 @@
+// Helpers for the tests of vtkHexahedralRayCastMapper: one render window per test
+// process, the framebuffer grabbed as 8-bit RGB, and the same view computed by
+// vtkHexahedralReferenceRenderer and put over the same background.
+#ifndef HexVolumeMapperTestUtilities_h
+#define HexVolumeMapperTestUtilities_h
+
+#include "HexVolumeTestUtilities.h"
+
+#include "vtkHexahedralMeshReader.h"
+#include "vtkHexahedralRayCastMapper.h"
+#include "vtkHexahedralReferenceRenderer.h"
+#include "vtkPremultipliedOverBackground.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkPNGWriter.h"
+#include "vtkWindowToImageFilter.h"
+
+#include <string>
+
+namespace hvtest
+{
+/// A window with one renderer showing one volume rendered by the hexahedral mapper.
+struct MapperScene
+{
+  vtkNew<vtkRenderWindow> Window;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkVolume> Volume;
+  vtkNew<vtkHexahedralRayCastMapper> Mapper;
+  vtkNew<vtkVolumeProperty> Property;
+
+  MapperScene(int width, int height)
+  {
+    this->Window->SetSize(width, height);
+    this->Window->AddRenderer(this->Renderer);
+    this->Renderer->SetBackground(0.0, 0.0, 0.0);
+    this->Volume->SetMapper(this->Mapper);
+    this->Volume->SetProperty(this->Property);
+    this->Renderer->AddVolume(this->Volume);
+  }
+
+  vtkCamera* Camera() { return this->Renderer->GetActiveCamera(); }
+
+  /// Render and read the back buffer as 8-bit RGB.
+  vtkSmartPointer<vtkImageData> Render()
+  {
+    this->Window->Render();
+    vtkNew<vtkWindowToImageFilter> grab;
+    grab->SetInput(this->Window);
+    grab->SetInputBufferTypeToRGB();
+    grab->ReadFrontBufferOff();
+    grab->ShouldRerenderOff();
+    grab->Update();
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->DeepCopy(grab->GetOutput());
+    return image;
+  }
+
+  /// The depth buffer of the last render, as [0, 1] floats.
+  vtkSmartPointer<vtkImageData> Depth()
+  {
+    vtkNew<vtkWindowToImageFilter> grab;
+    grab->SetInput(this->Window);
+    grab->SetInputBufferTypeToZBuffer();
+    grab->ReadFrontBufferOff();
+    grab->ShouldRerenderOff();
+    grab->Update();
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->DeepCopy(grab->GetOutput());
+    return image;
+  }
+};
+
+/// The reference image of the same view over a background, as 8-bit RGB.
+inline vtkSmartPointer<vtkImageData> ReferenceImage(vtkUnstructuredGrid* mesh, vtkVolumeProperty* property,
+  vtkCamera* camera, int width, int height, const char* array = nullptr,
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkImageData* depth = nullptr,
+  vtkImageData* background = nullptr)
+{
+  vtkNew<vtkHexahedralReferenceRenderer> renderer;
+  renderer->SetInputData(mesh);
+  if (array)
+  {
+    renderer->SetInputArrayToProcess(0, 0, 0, association, array);
+  }
+  renderer->SetVolumeProperty(property);
+  renderer->SetCamera(camera);
+  renderer->SetImageSize(width, height);
+  renderer->SetDepthImage(depth);
+  renderer->Update();
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  if (!background)
+  {
+    vtkNew<vtkPremultipliedOverBackground> over;
+    over->SetInputConnection(renderer->GetOutputPort());
+    over->Update();
+    out->DeepCopy(over->GetOutput());
+    return out;
+  }
+  // Over an arbitrary 8-bit RGB background image: C + (1 - A) * background.
+  out->DeepCopy(background);
+  vtkDataArray* rgba = renderer->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* rgb = out->GetPointData()->GetScalars();
+  for (vtkIdType p = 0; p < rgba->GetNumberOfTuples(); ++p)
+  {
+    const double a = rgba->GetComponent(p, 3);
+    for (int c = 0; c < 3; ++c)
+    {
+      const double v = rgba->GetComponent(p, c) + (1.0 - a) * rgb->GetComponent(p, c) / 255.0;
+      rgb->SetComponent(p, c, std::lround(255.0 * std::min(std::max(v, 0.0), 1.0)));
+    }
+  }
+  return out;
+}
+
+struct ImageErrors
+{
+  double RMSE;    // in 1/255 units
+  double Maximum; // in 1/255 units
+  vtkIdType NonFinite;
+};
+
+/// Write an 8-bit image as PNG (for looking at a failure).
+inline void WritePNG(vtkImageData* image, const std::string& path)
+{
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputData(image);
+  writer->SetFileName(path.c_str());
+  writer->Write();
+}
+
+inline ImageErrors Compare8Bit(vtkImageData* a, vtkImageData* b)
+{
+  vtkNew<vtkHexVolumeImageComparison> compare;
+  compare->SetNumberOfComponents(3);
+  compare->Compare(a, b);
+  return ImageErrors{ compare->GetRMSE(), compare->GetMaximumAbsoluteError(),
+    compare->GetNumberOfNonFinitePixelsA() + compare->GetNumberOfNonFinitePixelsB() };
+}
+
+/// Camera looking at the bounds' centre from azimuth/elevation, the bounding sphere in view.
+inline void AimCamera(vtkCamera* camera, const double bounds[6], double azimuth, double elevation,
+  double zoom = 1.0)
+{
+  double center[3], radius = 0.0;
+  for (int c = 0; c < 3; ++c)
+  {
+    center[c] = 0.5 * (bounds[2 * c] + bounds[2 * c + 1]);
+    radius += 0.25 * (bounds[2 * c + 1] - bounds[2 * c]) * (bounds[2 * c + 1] - bounds[2 * c]);
+  }
+  radius = std::sqrt(radius);
+  const double distance = radius / std::sin(vtkMath::RadiansFromDegrees(15.0));
+  camera->SetViewAngle(30.0);
+  camera->SetFocalPoint(center);
+  camera->SetPosition(center[0], center[1] - distance, center[2]);
+  camera->SetViewUp(0, 0, 1);
+  camera->Azimuth(azimuth);
+  camera->Elevation(elevation);
+  camera->OrthogonalizeViewUp();
+  camera->Zoom(zoom);
+  camera->SetClippingRange(std::max(distance - 1.05 * radius, 1e-3 * distance), distance + 1.05 * radius);
+}
+
+/// Diverging cool-to-warm colour and an opacity ramp over [lo, hi].
+inline void CoolToWarm(vtkVolumeProperty* property, double lo, double hi, double unitDistance)
+{
+  vtkNew<vtkColorTransferFunction> color;
+  color->SetColorSpaceToDiverging();
+  color->AddRGBPoint(lo, 0.231, 0.299, 0.754);
+  color->AddRGBPoint(0.5 * (lo + hi), 0.865, 0.865, 0.865);
+  color->AddRGBPoint(hi, 0.706, 0.016, 0.150);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(lo, 0.0);
+  opacity->AddPoint(hi, 1.0);
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(unitDistance);
+}
+
+/// A file of the shared data folder given to the test driver with -D.
+inline std::string DataPath(int argc, char* argv[], const std::string& relative)
+{
+  for (int i = 0; i + 1 < argc; ++i)
+  {
+    if (std::string(argv[i]) == "-D")
+    {
+      return std::string(argv[i + 1]) + "/" + relative;
+    }
+  }
+  return "../shared/data/" + relative;
+}
+
+/// A file in the test output folder given to the test driver with -T.
+inline std::string TemporaryPath(int argc, char* argv[], const std::string& name)
+{
+  for (int i = 0; i + 1 < argc; ++i)
+  {
+    if (std::string(argv[i]) == "-T")
+    {
+      return std::string(argv[i + 1]) + "/" + name;
+    }
+  }
+  return name;
+}
+
+inline vtkSmartPointer<vtkUnstructuredGrid> ReadMesh(const std::string& path)
+{
+  vtkNew<vtkHexahedralMeshReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutput();
+}
+}
+
+#endif
