@@ -99,6 +99,21 @@ int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, 
   return bestIndex;
 }
 
+// Whether the ray really runs inside the cell between t0 and t1: the boundary pass
+// accepts a patch hit a little outside the patch (so that rays through an edge are
+// not lost), which at a silhouette edge means a ray that passes just outside the mesh.
+// The midpoint of such a segment maps outside the parametric cube.
+bool InsideCell(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1)
+{
+  vec3 a[8];
+  TrilinearCoefficientsVec(c.X, a);
+  vec3 x = o + 0.5 * (t0 + t1) * d;
+  float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+  vec3 p;
+  InvertTrilinear(a, x, 0.5 * (p0 + p1), 8, 1e-5, 1e-6 * size, p);
+  return all(greaterThanEqual(p, vec3(-1e-3))) && all(lessThanEqual(p, vec3(1.0 + 1e-3)));
+}
+
 // Walk and integrate from (cell, entryFace, t0, p0) until the ray leaves the mesh,
 // reaches tMax or becomes opaque. Returns the ray parameter where it stopped.
 float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, float worldLength,
@@ -123,6 +138,10 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
     }
     float t1 = exitHit.x;
     vec3 p1 = FaceParametric(exitFace, exitHit.yz);
+    if (step == 0 && entryFace >= 0 && !InsideCell(c, o, d, t0, t1, p0, p1))
+    {
+      return t0; // not an entry after all
+    }
     bool clipped = t1 > tMax;
     if (clipped)
     {
@@ -155,8 +174,10 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
   return t0;
 }
 
-// The ray starts inside the mesh; its first crossing (t, cell, face) leaves it. Walk
-// backwards to the cell containing the ray origin and its parametric coordinates.
+// The ray starts inside the mesh: its first crossing (t, cell, face) leaves it. Walk
+// backwards to the cell containing the ray origin, and find the origin's parametric
+// coordinates there. False when the walk finds the ray entering the mesh after all
+// (or finds no way back: a crossing that only grazed an edge of the mesh).
 bool LocateOrigin(uint cell, int face, float t, vec3 o, vec3 d, out uint originCell, out vec3 origin)
 {
   for (int step = 0; step < MaxSteps; ++step)
@@ -165,21 +186,26 @@ bool LocateOrigin(uint cell, int face, float t, vec3 o, vec3 d, out uint originC
     vec3 hit;
     Face previousFace;
     int previous = NextCrossing(c, face, o, d, t, false, hit, previousFace);
-    if (previous < 0 || hit.x <= 0.0)
+    if (previous < 0)
     {
-      // The origin lies in this cell: invert the trilinear map there.
+      return false;
+    }
+    if (hit.x <= 0.0)
+    {
+      // The ray entered this cell behind the origin: the origin lies in it.
       vec3 a[8];
       TrilinearCoefficientsVec(c.X, a);
       float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
       originCell = cell;
       InvertTrilinear(a, o, vec3(0.5), 12, 1e-6, 1e-6 * size, origin);
+      bool inside = all(greaterThanEqual(origin, vec3(-1e-3))) && all(lessThanEqual(origin, vec3(1.0 + 1e-3)));
       origin = clamp(origin, vec3(0.0), vec3(1.0));
-      return true;
+      return inside;
     }
     int neighbor = Neighbors[6u * cell + uint(previous)];
     if (neighbor < 0)
     {
-      return false; // the origin is outside the mesh after all
+      return false; // the ray enters the mesh in front of the origin
     }
     cell = uint(neighbor) >> 3;
     face = neighbor & 7;
@@ -244,14 +270,19 @@ void main()
 
   PieceResult acc = EmptyPiece();
   float tCurrent = 0.0;
-  if ((crossingFace[0] & kEnteringBit) == 0u)
+  // Starting inside: the first crossing leaves the mesh. A ray through an edge of the
+  // boundary can have that exit recorded on two faces; the walk back works from the
+  // face it really crosses.
+  for (int k = 0; k < n && (crossingFace[k] & kEnteringBit) == 0u &&
+       crossingT[k] <= crossingT[0] + CrossingTolerance; ++k)
   {
-    uint cellFace = crossingFace[0];
+    uint cellFace = crossingFace[k];
     uint cell;
     vec3 origin;
-    if (LocateOrigin(cellFace >> 3, int(cellFace & 7u), crossingT[0], o, d, cell, origin))
+    if (LocateOrigin(cellFace >> 3, int(cellFace & 7u), crossingT[k], o, d, cell, origin))
     {
       tCurrent = Traverse(cell, -1, 0.0, origin, o, d, worldLength, tMax, acc);
+      break;
     }
   }
   for (int k = 0; k < n && tCurrent < tMax && acc.Transmittance > MinimumTransmittance; ++k)

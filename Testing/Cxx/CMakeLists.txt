@@ -8,6 +8,7 @@ set(hexvolume_cxx_tests
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
   TestHexahedralRayCastMapperAccuracy.cxx
+  TestHexahedralRayCastMapperWatertight.cxx
   TestHexahedralTestMeshSource.cxx
   TestImageComparison.cxx
   TestLinearizedTransferFunction.cxx
@@ -19,7 +20,8 @@ set(hexvolume_cxx_tests
   TestSegmentIntegration.cxx
   TestSegmentSplitting.cxx)
 # Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
-set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy)
+set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
+  TestHexahedralRayCastMapperWatertight)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
