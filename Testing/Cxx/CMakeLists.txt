@@ -8,7 +8,11 @@ set(hexvolume_cxx_tests
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
   TestHexahedralRayCastMapperAccuracy.cxx
+  TestHexahedralRayCastMapperImage.cxx
+  TestHexahedralRayCastMapperScenes.cxx
+  TestHexahedralRayCastMapperUploads.cxx
   TestHexahedralRayCastMapperWatertight.cxx
+  TestHexahedralRayCastMapperWindows.cxx
   TestHexahedralTestMeshSource.cxx
   TestImageComparison.cxx
   TestLinearizedTransferFunction.cxx
@@ -21,7 +25,8 @@ set(hexvolume_cxx_tests
   TestSegmentSplitting.cxx)
 # Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
 set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
-  TestHexahedralRayCastMapperWatertight)
+  TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
+  TestHexahedralRayCastMapperUploads)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
@@ -29,14 +34,30 @@ add_executable(HexVolumeCxxTests ${hexvolume_cxx_sources})
 target_link_libraries(HexVolumeCxxTests PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
-  VTK::FiltersGeometry VTK::InteractionStyle VTK::RenderingCore VTK::RenderingVolume
+  VTK::FiltersGeometry VTK::FiltersSources VTK::InteractionStyle VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
 target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS HexVolumeCxxTests
   MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)
 
+# One source, two regression images: the mapper with each integration method.
+set(hexvolume_image_tests TestHexahedralRayCastMapperImage)
+foreach (method IN ITEMS Quadrature Adaptive)
+  string(TOLOWER "${method}" argument)
+  add_test(NAME "HexVolume::TestHexahedralRayCastMapper${method}Image"
+    COMMAND HexVolumeCxxTests TestHexahedralRayCastMapperImage ${argument}
+      -D "${HEXVOLUME_DATA_DIR}"
+      -T "${HEXVOLUME_TEST_OUTPUT_DIR}"
+      -V "${HEXVOLUME_BASELINE_DIR}/TestHexahedralRayCastMapper${method}Image.png")
+  set_tests_properties("HexVolume::TestHexahedralRayCastMapper${method}Image" PROPERTIES
+    LABELS "HexVolume;cxx;window" TIMEOUT 600)
+endforeach ()
+
 foreach (test_file IN LISTS hexvolume_cxx_tests)
   get_filename_component(test_name "${test_file}" NAME_WE)
+  if (test_name IN_LIST hexvolume_image_tests)
+    continue ()
+  endif ()
   add_test(NAME "HexVolume::${test_name}"
     COMMAND HexVolumeCxxTests ${test_name}
       -D "${HEXVOLUME_DATA_DIR}"
