@@ -3,7 +3,7 @@ target_link_libraries(hexvolume-render PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
   VTK::IOImage
-  VTK::RenderingCore VTK::vtksys)
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::vtksys)
 target_compile_options(hexvolume-render PRIVATE -Wall -Wextra)
-vtk_module_autoinit(TARGETS hexvolume-render MODULES HexVolume::HexVolume VTK::RenderingCore)
+vtk_module_autoinit(TARGETS hexvolume-render MODULES HexVolume::HexVolume VTK::RenderingCore VTK::RenderingOpenGL2)
 install(TARGETS hexvolume-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -9,6 +9,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkHexahedralMeshReader.h"
+#include "vtkHexahedralRayCastMapper.h"
 #include "vtkHexahedralReferenceRenderer.h"
 #include "vtkHexahedralTestMeshSource.h"
 #include "vtkImageData.h"
@@ -20,10 +21,14 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkPremultipliedOverBackground.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWindowToImageFilter.h"
 #include "vtksys/SystemTools.hxx"
 
 #include "vtkLogger.h"
@@ -31,6 +36,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -73,6 +79,8 @@ public:
   void DisplayGenericWarningText(const char* text) override { this->DisplayWarningText(text); }
   void DisplayText(const char* text) override { std::cerr << LastLine(text) << "\n"; }
   void DisplayDebugText(const char*) override {}
+
+  const std::string& PeekError() const { return this->FirstError; }
 
   std::string TakeError()
   {
@@ -159,7 +167,7 @@ struct Options
 {
   std::string Input;
   std::string Array;
-  std::string Method = "reference";
+  std::string Method = "quadrature";
   int Order = 4;
   int Width = 256;
   int Height = 256;
@@ -183,6 +191,8 @@ struct Method
 
 // Every method named here exists; the help text is built from this table.
 const Method kMethods[] = {
+  { "quadrature", "GPU ray casting of the hexahedra, Gauss-Legendre quadrature of order --order (default)" },
+  { "adaptive", "GPU ray casting of the hexahedra, adaptive linear pieces with partial pre-integration" },
   { "reference", "CPU reference renderer: exact traversal and field, error-controlled (ground truth)" },
 };
 
@@ -195,7 +205,7 @@ void PrintHelp()
        "hexahedra); without FILE, the built-in test mesh (vtkHexahedralTestMeshSource).\n\n"
        "Options:\n"
        "  --array NAME        scalar array (point data, else cell data; default: active scalars)\n"
-       "  --method NAME       rendering method (default reference):\n";
+       "  --method NAME       rendering method (default quadrature):\n";
   for (const Method& m : kMethods)
   {
     std::cout << "                        " << m.Name << ": " << m.Description << "\n";
@@ -614,9 +624,12 @@ void SetUpCamera(const double bounds[6], const Options& o, vtkCamera* camera)
 
 struct RenderResult
 {
-  vtkSmartPointer<vtkImageData> Image; // premultiplied float RGBA
+  vtkSmartPointer<vtkImageData> Image; // premultiplied float RGBA (CPU methods)
+  vtkSmartPointer<vtkImageData> Frame; // 8-bit RGB framebuffer (GPU methods)
   double FirstFrame = 0.0;
   double TimePerFrame = 0.0;
+  vtkIdType LostRays = 0;
+  double BytesPerCell = 0.0;
 };
 
 RenderResult RenderReference(vtkUnstructuredGrid* grid, vtkDataArray* array, int association,
@@ -636,6 +649,73 @@ RenderResult RenderReference(vtkUnstructuredGrid* grid, vtkDataArray* array, int
   result.FirstFrame = vtkTimerLog::GetUniversalTime() - start;
   result.TimePerFrame = renderer->GetLastRenderTime();
   result.Image = renderer->GetOutput();
+  return result;
+}
+
+/// Render with vtkHexahedralRayCastMapper in an offscreen window; the image is the
+/// framebuffer (8-bit, over the background). Time per frame: median of re-renders.
+RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int association,
+  vtkVolumeProperty* property, vtkCamera* camera, const Options& o, OneLineOutputWindow* messages)
+{
+  vtkNew<vtkHexahedralRayCastMapper> mapper;
+  mapper->SetInputData(grid);
+  if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  {
+    mapper->SetScalarModeToUseCellFieldData();
+  }
+  else
+  {
+    mapper->SetScalarModeToUsePointFieldData();
+  }
+  mapper->SelectScalarArray(array->GetName());
+  if (o.Method == "adaptive")
+  {
+    mapper->SetIntegrationMethodToAdaptiveLinear();
+  }
+  else
+  {
+    mapper->SetIntegrationMethodToQuadrature();
+    mapper->SetQuadratureOrder(o.Order);
+  }
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  renderer->SetBackground(o.Background[0], o.Background[1], o.Background[2]);
+  renderer->GetActiveCamera()->DeepCopy(camera);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(o.Width, o.Height);
+  window->AddRenderer(renderer);
+
+  RenderResult result;
+  double start = vtkTimerLog::GetUniversalTime();
+  window->Render();
+  result.FirstFrame = vtkTimerLog::GetUniversalTime() - start;
+  if (!messages->PeekError().empty())
+  {
+    return result;
+  }
+  std::vector<double> times;
+  for (int i = 0; i < 5; ++i)
+  {
+    renderer->GetActiveCamera()->Modified();
+    start = vtkTimerLog::GetUniversalTime();
+    window->Render();
+    times.push_back(vtkTimerLog::GetUniversalTime() - start);
+  }
+  std::sort(times.begin(), times.end());
+  result.TimePerFrame = times[times.size() / 2];
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  result.Frame = vtkSmartPointer<vtkImageData>::New();
+  result.Frame->DeepCopy(grab->GetOutput());
+  result.LostRays = mapper->GetLastNumberOfLostRays();
+  result.BytesPerCell = mapper->GetUploadedBytesPerCell();
   return result;
 }
 
@@ -707,8 +787,12 @@ int main(int argc, char* argv[])
   {
     result = RenderReference(grid, array, association, property, camera, o);
   }
+  else
+  {
+    result = RenderMapper(grid, array, association, property, camera, o, messages);
+  }
   const std::string renderError = messages->TakeError();
-  if (!renderError.empty() || !result.Image)
+  if (!renderError.empty() || (!result.Image && !result.Frame))
   {
     std::cerr << "hexvolume-render: rendering failed: " << (renderError.empty() ? "no image" : renderError) << "\n";
     // Bad data (no hexahedra, a wrong array) is an input error; anything else a failure.
@@ -719,10 +803,17 @@ int main(int argc, char* argv[])
   }
 
   vtkNew<vtkPremultipliedOverBackground> over;
-  over->SetInputData(result.Image);
-  over->SetBackground(o.Background);
   vtkNew<vtkPNGWriter> writer;
-  writer->SetInputConnection(over->GetOutputPort());
+  if (result.Frame)
+  {
+    writer->SetInputData(result.Frame);
+  }
+  else
+  {
+    over->SetInputData(result.Image);
+    over->SetBackground(o.Background);
+    writer->SetInputConnection(over->GetOutputPort());
+  }
   writer->SetFileName(o.Output.c_str());
   writer->Write();
   const std::string writeError = messages->TakeError();
@@ -740,7 +831,8 @@ int main(int argc, char* argv[])
               << ", \"array\": " << JsonString(array->GetName()) << ", \"cells\": " << grid->GetNumberOfCells()
               << ", \"width\": " << o.Width << ", \"height\": " << o.Height
               << ", \"first_frame_s\": " << result.FirstFrame
-              << ", \"time_per_frame_s\": " << result.TimePerFrame << ", \"output\": " << JsonString(o.Output)
+              << ", \"time_per_frame_s\": " << result.TimePerFrame << ", \"lost_rays\": " << result.LostRays
+              << ", \"bytes_per_cell\": " << result.BytesPerCell << ", \"output\": " << JsonString(o.Output)
               << "}\n";
   }
   else
