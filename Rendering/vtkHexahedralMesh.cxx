@@ -145,7 +145,7 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
     this->Orientation.push_back(orientation);
     this->OriginalCellIds.push_back(cellId);
   }
-  if (this->NumberOfSkippedCells > 0)
+  if (this->NumberOfSkippedCells > 0 && this->WarnAboutSkippedCells)
   {
     vtkWarningMacro("Skipped " << this->NumberOfSkippedCells << " of " << numCells
                                << " cells that are not hexahedra.");

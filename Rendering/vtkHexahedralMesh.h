@@ -49,6 +49,12 @@ public:
    */
   bool SetScalars(vtkDataArray* array, int association, int component = -1);
 
+  ///@{
+  /// Whether Build() warns about cells that are not hexahedra (default true).
+  vtkSetMacro(WarnAboutSkippedCells, bool);
+  vtkGetMacro(WarnAboutSkippedCells, bool);
+  ///@}
+
   vtkIdType GetNumberOfCells() const { return static_cast<vtkIdType>(this->Orientation.size()); }
   vtkIdType GetNumberOfPoints() const { return static_cast<vtkIdType>(this->Points.size() / 3); }
   vtkGetMacro(NumberOfSkippedCells, vtkIdType);
@@ -104,6 +110,7 @@ protected:
   double Bounds[6] = { 0, 0, 0, 0, 0, 0 };
   double ScalarRange[2] = { 0, 0 };
   bool CellScalars = false;
+  bool WarnAboutSkippedCells = true;
   vtkIdType NumberOfSkippedCells = 0;
   vtkIdType NumberOfBoundaryFaces = 0;
   vtkIdType NumberOfInvertedCells = 0;

@@ -4,9 +4,8 @@ get_filename_component(_hv_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 
 # GLM: the numerics are written with GLM so that the C++ reads like the GLSL it mirrors.
 vtk_module_find_package(PACKAGE glm)
-# CGAL (exact predicates, with GMP/MPFR) and TetGen are what the hexahedra-to-tetrahedra
-# comparison filters are built on. They are found here so that a missing package fails at
-# configure time; no target links them until a source that uses them is listed below.
+# CGAL (exact orientation predicates, with GMP/MPFR) and TetGen (cells that need an
+# interior point) are what vtkHexahedraToTetrahedra is built on.
 vtk_module_find_package(PRIVATE PACKAGE CGAL)
 vtk_module_find_package(PRIVATE PACKAGE TetGen)
 
@@ -21,6 +20,7 @@ set(_hv_rendering_classes
   vtkPreIntegrationTable3D
   vtkPremultipliedOverBackground)
 set(_hv_filters_classes
+  vtkHexahedraToTetrahedra
   vtkHexahedralMeshReader
   vtkHexahedralTestMeshSource)
 
@@ -71,4 +71,4 @@ vtk_module_include(HexVolume::HexVolume
 vtk_module_link(HexVolume::HexVolume PUBLIC glm::glm)
 vtk_module_compile_options(HexVolume::HexVolume PRIVATE -Wall -Wextra)
 # dlsym, for the expat workaround in vtkHexahedralMeshReader.
-vtk_module_link(HexVolume::HexVolume PRIVATE ${CMAKE_DL_LIBS})
+vtk_module_link(HexVolume::HexVolume PRIVATE ${CMAKE_DL_LIBS} CGAL::CGAL TetGen::TetGen)
