@@ -37,7 +37,8 @@ set(_hv_shader_sources)
 set(_hv_shader_headers)
 foreach (_hv_shader IN ITEMS
     vtkHexahedralRayCastBoundaryFS vtkHexahedralRayCastBoundaryGS vtkHexahedralRayCastBoundaryVS
-    vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveFS vtkHexahedralRayCastResolveVS)
+    vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveFS vtkHexahedralRayCastResolveVS
+    vtkRayCastListCommon)
   vtk_encode_string(
     INPUT         "${_hv_root}/Rendering/glsl/${_hv_shader}.glsl"
     EXPORT_SYMBOL "HEXVOLUME_NO_EXPORT"
@@ -60,9 +61,10 @@ list(APPEND _hv_shader_headers "${_hv_header}")
 
 vtk_module_add_module(HexVolume::HexVolume
   CLASSES         ${_hv_classes}
-  SOURCES         "${_hv_root}/Rendering/vtkHexVolumeNumerics.cxx" ${_hv_shader_sources}
+  SOURCES         "${_hv_root}/Rendering/vtkHexVolumeNumerics.cxx"
+                  "${_hv_root}/Rendering/vtkHexVolumeRayCastPasses.cxx" ${_hv_shader_sources}
   NOWRAP_HEADERS  "${_hv_root}/Rendering/vtkHexVolumeNumerics.h"
-  PRIVATE_HEADERS ${_hv_shader_headers})
+  PRIVATE_HEADERS "${_hv_root}/Rendering/vtkHexVolumeRayCastPasses.h" ${_hv_shader_headers})
 vtk_module_include(HexVolume::HexVolume
   PUBLIC
     "$<BUILD_INTERFACE:${_hv_root}/Rendering>"

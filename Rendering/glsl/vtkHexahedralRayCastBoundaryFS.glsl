@@ -21,7 +21,7 @@ void main()
   vec3 hits[2];
   int n = IntersectFace(o, d, f, hits[0], hits[1]);
   float outward = (f.Reversed ? -1.0 : 1.0) * c.Orientation;
-  ivec2 pixel = ivec2(gl_FragCoord.xy - Viewport.xy);
+  ivec2 pixel = ViewportPixel(gl_FragCoord.xy);
   for (int i = 0; i < n; ++i)
   {
     vec3 h = hits[i];
@@ -34,13 +34,6 @@ void main()
     {
       continue;
     }
-    uint index = atomicAdd(Counters[0], 1u);
-    if (index < uint(FragmentCapacity))
-    {
-      uint previous = imageAtomicExchange(Heads, pixel, index + 1u);
-      Fragments[3u * index] = floatBitsToUint(h.x);
-      Fragments[3u * index + 1u] = gCellFace | (facing < 0.0 ? kEnteringBit : 0u);
-      Fragments[3u * index + 2u] = previous;
-    }
+    AppendCrossing(pixel, h.x, gCellFace, facing < 0.0);
   }
 }

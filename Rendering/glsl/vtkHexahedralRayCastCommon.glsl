@@ -1,6 +1,6 @@
 // Declarations shared by the passes of vtkHexahedralRayCastMapper.
-// Mesh data (uploaded once, std430 shader storage), model coordinates relative to
-// the mesh centre:
+// Mesh data (uploaded once, std430 shader storage, bindings 0..6), model coordinates
+// relative to the mesh centre:
 layout(std430, binding = 0) readonly buffer PointsBuffer { float Points[]; };
 // 8 point ids per cell; in the first id, bit 31 marks a cell written with
 // left-handed ordering and bit 30 a cell of zero volume.
@@ -11,12 +11,7 @@ layout(std430, binding = 3) readonly buffer ScalarsBuffer { float Scalars[]; };
 layout(std430, binding = 4) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
 layout(std430, binding = 5) readonly buffer PsiBuffer { float PsiTable[]; };
 layout(std430, binding = 6) readonly buffer BoundaryBuffer { uint BoundaryFaces[]; };
-// Per frame: the per-pixel lists of boundary crossings (t, cell face | entering << 31,
-// next + 1), their heads (0 = empty), and counters (fragments, lost rays, truncated
-// lists, step limit hits).
-layout(std430, binding = 7) coherent buffer FragmentBuffer { uint Fragments[]; };
-layout(std430, binding = 8) coherent buffer CounterBuffer { uint Counters[]; };
-layout(r32ui, binding = 0) coherent uniform uimage2D Heads;
+//VTK::RayCastListCommon::Dec
 
 uniform int NumberOfNodes;
 uniform int IntegrationMethod;
@@ -24,30 +19,12 @@ uniform int QuadratureOrder;
 uniform float QuadratureNodes[16];
 uniform float QuadratureWeights[16];
 uniform int PsiTableSize;
-uniform mat4 ModelToNDC;
-uniform mat4 NDCToModel;
-uniform mat3 ModelToWorldLinear;
-uniform vec4 Viewport; // lower-left x, y and size in window pixels
 uniform int CellScalars;
-uniform int FragmentCapacity;
-uniform int MaxSteps;
 uniform float PatchSlack;
 
 const uint kIdMask = 0x3FFFFFFFu;
-const uint kEnteringBit = 0x80000000u;
 
 //VTK::HexVolumeNumerics::Dec
-
-// The ray of a pixel centre, in centred model coordinates: o at the near plane
-// (t = 0), o + d at the far plane (t = 1).
-void PixelRay(vec2 fragCoord, out vec3 o, out vec3 d)
-{
-  vec2 ndc = 2.0 * (fragCoord - Viewport.xy) / Viewport.zw - 1.0;
-  vec4 nearPoint = NDCToModel * vec4(ndc, -1.0, 1.0);
-  vec4 farPoint = NDCToModel * vec4(ndc, 1.0, 1.0);
-  o = nearPoint.xyz / nearPoint.w;
-  d = farPoint.xyz / farPoint.w - o;
-}
 
 struct Cell
 {

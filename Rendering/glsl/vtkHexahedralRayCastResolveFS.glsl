@@ -8,14 +8,11 @@
 
 //VTK::HexahedralRayCastCommon::Dec
 
-uniform sampler2D DepthTexture;
-uniform int UseDepthTexture;
 uniform float MinimumTransmittance;
 uniform float CrossingTolerance;
 
 layout(location = 0) out vec4 fragOutput0;
 
-const int kMaxCrossings = 64;
 
 // The scalar field of a cell along the segment p0 -> p1 (parametric), as a cubic.
 bool SegmentCubic(uint cell, Cell c, vec3 p0, vec3 p1, out vec4 cubic)
@@ -216,57 +213,18 @@ bool LocateOrigin(uint cell, int face, float t, vec3 o, vec3 d, out uint originC
 
 void main()
 {
-  ivec2 pixel = ivec2(gl_FragCoord.xy - Viewport.xy);
-  uint node = imageLoad(Heads, pixel).x;
-  if (node == 0u)
+  ivec2 pixel = ViewportPixel(gl_FragCoord.xy);
+  float crossingT[kMaxCrossings];
+  uint crossingFace[kMaxCrossings];
+  int n = SortedCrossings(pixel, crossingT, crossingFace);
+  if (n == 0)
   {
     discard;
   }
-  // The pixel's crossings, sorted by t (insertion sort; lists are short).
-  float crossingT[kMaxCrossings];
-  uint crossingFace[kMaxCrossings];
-  int n = 0;
-  bool truncated = false;
-  while (node != 0u)
-  {
-    uint i = node - 1u;
-    float t = uintBitsToFloat(Fragments[3u * i]);
-    uint cellFace = Fragments[3u * i + 1u];
-    node = Fragments[3u * i + 2u];
-    if (n == kMaxCrossings)
-    {
-      truncated = true;
-      continue;
-    }
-    int j = n++;
-    while (j > 0 && crossingT[j - 1] > t)
-    {
-      crossingT[j] = crossingT[j - 1];
-      crossingFace[j] = crossingFace[j - 1];
-      --j;
-    }
-    crossingT[j] = t;
-    crossingFace[j] = cellFace;
-  }
-  if (truncated)
-  {
-    atomicAdd(Counters[2], 1u);
-  }
-
   vec3 o, d;
   PixelRay(gl_FragCoord.xy, o, d);
   float worldLength = length(ModelToWorldLinear * d);
-  float tMax = 1.0;
-  if (UseDepthTexture != 0)
-  {
-    float depth = texelFetch(DepthTexture, pixel, 0).r;
-    if (depth < 1.0)
-    {
-      vec2 ndc = 2.0 * (gl_FragCoord.xy - Viewport.xy) / Viewport.zw - 1.0;
-      vec4 p = NDCToModel * vec4(ndc, 2.0 * depth - 1.0, 1.0);
-      tMax = clamp(dot(p.xyz / p.w - o, d) / dot(d, d), 0.0, 1.0);
-    }
-  }
+  float tMax = DepthLimit(gl_FragCoord.xy, o, d);
 
   PieceResult acc = EmptyPiece();
   float tCurrent = 0.0;

@@ -1,0 +1,331 @@
+#include "vtkHexVolumeRayCastPasses.h"
+
+#include "vtkOpenGLError.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
+
+vtkHexVolumeRayCastPasses::vtkHexVolumeRayCastPasses() = default;
+
+vtkHexVolumeRayCastPasses::~vtkHexVolumeRayCastPasses()
+{
+  this->Release();
+}
+
+bool vtkHexVolumeRayCastPasses::SetContext(vtkOpenGLRenderWindow* window, std::string& error)
+{
+  if (this->Context != window)
+  {
+    this->Release();
+    this->Context = window;
+    GLint major = 0, minor = 0, maxBlock = 0;
+    glGetIntegerv(GL_MAJOR_VERSION, &major);
+    glGetIntegerv(GL_MINOR_VERSION, &minor);
+    this->Supported = major > 4 || (major == 4 && minor >= 3);
+    if (this->Supported)
+    {
+      glGetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxBlock);
+    }
+    this->MaxStorageBlockSize = maxBlock;
+    if (!this->Supported)
+    {
+      error = "OpenGL 4.3 is needed (shader storage buffers, image atomics); this context has " +
+        std::to_string(major) + "." + std::to_string(minor) + ".";
+    }
+  }
+  return this->Supported;
+}
+
+void vtkHexVolumeRayCastPasses::UploadBuffer(int binding, const void* data, size_t bytes)
+{
+  if (!this->Buffers[binding])
+  {
+    glGenBuffers(1, &this->Buffers[binding]);
+  }
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[binding]);
+  // An empty buffer cannot be bound; keep at least one word.
+  const size_t size = std::max<size_t>(bytes, 4);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(size), nullptr, GL_STATIC_DRAW);
+  if (data && bytes > 0)
+  {
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
+  }
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+  this->BufferBytes[binding] = size;
+}
+
+void vtkHexVolumeRayCastPasses::Upload(int binding, const void* data, size_t bytes)
+{
+  if (binding >= 0 && binding < kNumberOfMeshBindings)
+  {
+    this->UploadBuffer(binding, data, bytes);
+  }
+}
+
+void vtkHexVolumeRayCastPasses::BindBuffers()
+{
+  for (int b = 0; b <= kCountersBinding; ++b)
+  {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, this->Buffers[b]);
+  }
+  glBindImageTexture(0, this->HeadTexture, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+}
+
+void vtkHexVolumeRayCastPasses::UnbindBuffers()
+{
+  for (int b = 0; b <= kCountersBinding; ++b)
+  {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, 0);
+  }
+  glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+}
+
+void vtkHexVolumeRayCastPasses::ReleaseDepth()
+{
+  if (this->DepthFramebuffer)
+  {
+    this->DepthFramebuffer->ReleaseGraphicsResources(this->Context);
+  }
+  for (vtkTextureObject* t : { this->DepthTexture.Get(), this->DepthColorTexture.Get() })
+  {
+    if (t)
+    {
+      t->ReleaseGraphicsResources(this->Context);
+    }
+  }
+  this->DepthSize[0] = this->DepthSize[1] = 0;
+}
+
+// A blit, as vtkOpenGLGPUVolumeRayCastMapper does: it resolves a multisampled
+// framebuffer, which glCopyTexSubImage2D refuses. A depth blit needs identical
+// formats, so the texture takes the format of the framebuffer being drawn.
+void vtkHexVolumeRayCastPasses::CaptureDepth(int x0, int y0, int width, int height)
+{
+  vtkOpenGLState* state = this->Context->GetState();
+  if (this->DepthSize[0] != width || this->DepthSize[1] != height)
+  {
+    this->ReleaseDepth();
+    this->DepthTexture = vtkSmartPointer<vtkTextureObject>::New();
+    this->DepthTexture->SetContext(this->Context);
+    this->DepthTexture->SetWrapS(vtkTextureObject::ClampToEdge);
+    this->DepthTexture->SetWrapT(vtkTextureObject::ClampToEdge);
+    this->DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
+    GLint type = GL_NONE, bits = 0, stencil = GL_NONE;
+    glGetFramebufferAttachmentParameteriv(
+      GL_READ_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &type);
+    glGetFramebufferAttachmentParameteriv(
+      GL_READ_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &bits);
+    glGetFramebufferAttachmentParameteriv(
+      GL_READ_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &stencil);
+    if (stencil != GL_NONE)
+    {
+      this->DepthTexture->AllocateDepthStencil(width, height);
+    }
+    else
+    {
+      const int format = type == GL_FLOAT ? vtkTextureObject::Float32
+        : bits >= 32                     ? vtkTextureObject::Fixed32
+        : bits >= 24                     ? vtkTextureObject::Fixed24
+                                         : vtkTextureObject::Fixed16;
+      this->DepthTexture->AllocateDepth(width, height, format);
+    }
+    this->DepthColorTexture = vtkSmartPointer<vtkTextureObject>::New();
+    this->DepthColorTexture->SetContext(this->Context);
+    this->DepthColorTexture->Allocate2D(width, height, 4, VTK_UNSIGNED_CHAR);
+    this->DepthFramebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
+    this->DepthFramebuffer->SetContext(this->Context);
+    state->PushDrawFramebufferBinding();
+    this->DepthFramebuffer->Bind(GL_DRAW_FRAMEBUFFER);
+    this->DepthFramebuffer->AddDepthAttachment(this->DepthTexture);
+    this->DepthFramebuffer->AddColorAttachment(0, this->DepthColorTexture);
+    state->PopDrawFramebufferBinding();
+    this->DepthSize[0] = width;
+    this->DepthSize[1] = height;
+  }
+  state->PushDrawFramebufferBinding();
+  this->DepthFramebuffer->Bind(GL_DRAW_FRAMEBUFFER);
+  state->vtkglBlitFramebuffer(x0, y0, x0 + width, y0 + height, 0, 0, width, height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  state->PopDrawFramebufferBinding();
+}
+
+bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders, unsigned int boundaryMode,
+  long long boundaryVertices, bool useDepth, const std::function<void(vtkShaderProgram*)>& setUniforms,
+  std::string& error)
+{
+  vtkOpenGLRenderWindow* renWin = this->Context;
+  int width = 0, height = 0, x0 = 0, y0 = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  if (width < 1 || height < 1)
+  {
+    return true;
+  }
+  if (this->HeadSize[0] != width || this->HeadSize[1] != height)
+  {
+    if (this->HeadTexture)
+    {
+      glDeleteTextures(1, &this->HeadTexture);
+    }
+    glGenTextures(1, &this->HeadTexture);
+    glBindTexture(GL_TEXTURE_2D, this->HeadTexture);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, width, height);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    this->HeadSize[0] = width;
+    this->HeadSize[1] = height;
+  }
+  const long long wanted = std::max<long long>(4LL * width * height, 1 << 16);
+  if (this->FragmentCapacity < wanted)
+  {
+    this->FragmentCapacity = wanted;
+    this->UploadBuffer(kFragmentsBinding, nullptr, static_cast<size_t>(this->FragmentCapacity) * 3 * sizeof(GLuint));
+  }
+  if (!this->Buffers[kCountersBinding])
+  {
+    this->UploadBuffer(kCountersBinding, nullptr, NumberOfCounters * sizeof(GLuint));
+  }
+  if (!this->VertexArray)
+  {
+    glGenVertexArrays(1, &this->VertexArray);
+  }
+  if (useDepth)
+  {
+    this->CaptureDepth(x0, y0, width, height);
+  }
+  const float viewport[4] = { float(x0), float(y0), float(width), float(height) };
+  auto prepare = [&](vtkShaderProgram* program) {
+    program->SetUniform4f("Viewport", viewport);
+    program->SetUniformi("FragmentCapacity", static_cast<int>(std::min<long long>(this->FragmentCapacity, 0x7fffffff)));
+    setUniforms(program);
+  };
+
+  vtkOpenGLState* state = renWin->GetState();
+  vtkOpenGLState::ScopedglEnableDisable blendSaver(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthTestSaver(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable cullSaver(state, GL_CULL_FACE);
+  vtkOpenGLState::ScopedglEnableDisable multisampleSaver(state, GL_MULTISAMPLE);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(state);
+  vtkOpenGLState::ScopedglDepthMask depthMaskSaver(state);
+  vtkOpenGLState::ScopedglColorMask colorMaskSaver(state);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_CULL_FACE);
+  state->vtkglDepthMask(GL_FALSE);
+
+  // Boundary pass; repeated once with a larger list if it overflowed.
+  for (int attempt = 0; attempt < 2; ++attempt)
+  {
+    const GLuint zeros[NumberOfCounters] = {};
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[kCountersBinding]);
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof(zeros), zeros);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    const GLuint zero = 0;
+    glClearTexImage(this->HeadTexture, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    vtkShaderProgram* boundary = renWin->GetShaderCache()->ReadyShaderProgram(
+      shaders.BoundaryVS.c_str(), shaders.BoundaryFS.c_str(), shaders.BoundaryGS.c_str());
+    if (!boundary)
+    {
+      error = "the boundary-pass shaders did not compile";
+      return false;
+    }
+    prepare(boundary);
+    this->BindBuffers();
+    state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    state->vtkglDisable(GL_BLEND);
+    // Fragments where the pixel centre is covered (the ray the shader intersects),
+    // not where some multisample position is.
+    state->vtkglDisable(GL_MULTISAMPLE);
+    glBindVertexArray(this->VertexArray);
+    glDrawArrays(boundaryMode, 0, static_cast<GLsizei>(boundaryVertices));
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[kCountersBinding]);
+    glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof(GLuint) * NumberOfCounters, this->Counters.data());
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    if (this->Counters[Crossings] <= this->FragmentCapacity)
+    {
+      break;
+    }
+    this->FragmentCapacity = static_cast<long long>(this->Counters[Crossings]) * 5 / 4 + 1024;
+    const long long most = this->MaxStorageBlockSize / (3 * static_cast<long long>(sizeof(GLuint)));
+    if (most > 0 && this->FragmentCapacity > most)
+    {
+      this->FragmentCapacity = most; // some crossings will be dropped; the count says so
+    }
+    this->UploadBuffer(kFragmentsBinding, nullptr, static_cast<size_t>(this->FragmentCapacity) * 3 * sizeof(GLuint));
+  }
+
+  // Resolve pass: walk, integrate, composite over what is already drawn.
+  vtkShaderProgram* resolve =
+    renWin->GetShaderCache()->ReadyShaderProgram(shaders.ResolveVS.c_str(), shaders.ResolveFS.c_str(), "");
+  if (!resolve)
+  {
+    error = "the resolve-pass shaders did not compile";
+    return false;
+  }
+  prepare(resolve);
+  resolve->SetUniformi("UseDepthTexture", useDepth ? 1 : 0);
+  if (useDepth)
+  {
+    this->DepthTexture->Activate();
+    resolve->SetUniformi("DepthTexture", this->DepthTexture->GetTextureUnit());
+  }
+  this->BindBuffers();
+  state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glBindVertexArray(this->VertexArray);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+  glBindVertexArray(0);
+  if (useDepth)
+  {
+    this->DepthTexture->Deactivate();
+  }
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[kCountersBinding]);
+  glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof(GLuint) * NumberOfCounters, this->Counters.data());
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+  this->UnbindBuffers();
+  vtkOpenGLStaticCheckErrorMacro("failed after the ray-casting passes");
+  return true;
+}
+
+void vtkHexVolumeRayCastPasses::Release()
+{
+  // Without a context (the window is gone) its objects went with it: forget the names.
+  if (this->Context)
+  {
+    this->Context->MakeCurrent();
+    for (GLuint b : this->Buffers)
+    {
+      if (b)
+      {
+        glDeleteBuffers(1, &b);
+      }
+    }
+    if (this->HeadTexture)
+    {
+      glDeleteTextures(1, &this->HeadTexture);
+    }
+    if (this->VertexArray)
+    {
+      glDeleteVertexArrays(1, &this->VertexArray);
+    }
+    this->ReleaseDepth();
+  }
+  std::fill(std::begin(this->Buffers), std::end(this->Buffers), 0u);
+  this->HeadTexture = 0;
+  this->VertexArray = 0;
+  this->DepthTexture = nullptr;
+  this->DepthColorTexture = nullptr;
+  this->DepthFramebuffer = nullptr;
+  std::fill(std::begin(this->BufferBytes), std::end(this->BufferBytes), 0);
+  this->HeadSize[0] = this->HeadSize[1] = 0;
+  this->DepthSize[0] = this->DepthSize[1] = 0;
+  this->FragmentCapacity = 0;
+  this->Context = nullptr;
+}

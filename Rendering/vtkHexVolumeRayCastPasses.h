@@ -1,0 +1,119 @@
+/**
+ * @class   vtkHexVolumeRayCastPasses
+ * @brief   The two GPU passes shared by HexVolume's mesh ray casters (internal).
+ *
+ * vtkHexahedralRayCastMapper and vtkTetrahedralRayCastMapper both cast rays through an
+ * unstructured mesh in two passes:
+ * 1. boundary pass: the boundary faces are drawn (one point each, expanded by a
+ *    geometry shader, or triangles), and the fragment shader appends every crossing of
+ *    the pixel's ray with the mesh boundary to a per-pixel list (shader storage buffer,
+ *    heads in an r32ui image, an atomic counter);
+ * 2. resolve pass: one triangle covers the viewport; per pixel the list is sorted and
+ *    the ray is walked through the mesh and integrated, then composited over what is
+ *    already drawn (premultiplied "over"), stopping at the depth of opaque geometry.
+ *
+ * This class owns the GL objects of that machinery (storage buffers, the head image,
+ * the depth copy) and runs the passes; the mappers own their mesh data and shaders.
+ * Storage binding points 0..6 are the mapper's (mesh, scalars, tables); 7 and 8 are the
+ * crossing list and the counters, image unit 0 the heads (vtkRayCastListCommon.glsl).
+ */
+#ifndef vtkHexVolumeRayCastPasses_h
+#define vtkHexVolumeRayCastPasses_h
+
+#include "vtkSmartPointer.h" // For the depth objects
+#include "vtkWeakPointer.h"  // For the context
+
+#include <array>      // For the counters
+#include <cstddef>    // For size_t
+#include <functional> // For the uniform callback
+#include <string>     // For the sources
+
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLRenderWindow;
+class vtkRenderer;
+class vtkShaderProgram;
+class vtkTextureObject;
+
+class vtkHexVolumeRayCastPasses
+{
+public:
+  static constexpr int kNumberOfMeshBindings = 7;
+  static constexpr int kFragmentsBinding = 7;
+  static constexpr int kCountersBinding = 8;
+
+  enum Counter
+  {
+    Crossings = 0,
+    LostRays,
+    TruncatedPixels,
+    StepLimitHits,
+    NumberOfCounters
+  };
+
+  struct Shaders
+  {
+    std::string BoundaryVS, BoundaryGS, BoundaryFS, ResolveVS, ResolveFS;
+  };
+
+  vtkHexVolumeRayCastPasses();
+  ~vtkHexVolumeRayCastPasses();
+  vtkHexVolumeRayCastPasses(const vtkHexVolumeRayCastPasses&) = delete;
+  vtkHexVolumeRayCastPasses& operator=(const vtkHexVolumeRayCastPasses&) = delete;
+
+  /**
+   * Make `window` the context of the GL objects (releasing those of another one).
+   * Returns false, with `error` set, if it lacks OpenGL 4.3.
+   */
+  bool SetContext(vtkOpenGLRenderWindow* window, std::string& error);
+  vtkOpenGLRenderWindow* GetContext() const { return this->Context; }
+  /// Largest shader storage buffer this context allows (bytes; 0 if unknown).
+  long long GetMaxStorageBlockSize() const { return this->MaxStorageBlockSize; }
+
+  /// Upload `bytes` bytes to the storage buffer of a mesh binding (0..6).
+  void Upload(int binding, const void* data, size_t bytes);
+  size_t GetBytes(int binding) const { return this->BufferBytes[binding]; }
+  bool HasBuffer(int binding) const { return this->Buffers[binding] != 0; }
+
+  /**
+   * Run both passes in the renderer's viewport. `boundaryVertices` vertices are drawn in
+   * the boundary pass as `boundaryMode` (GL_POINTS with a geometry shader, or
+   * GL_TRIANGLES); `setUniforms` is called for each program; the depth of what is drawn
+   * is captured first when `useDepth`. Returns false, with `error` set, on a shader
+   * that does not compile.
+   */
+  bool Render(vtkRenderer* ren, const Shaders& shaders, unsigned int boundaryMode, long long boundaryVertices,
+    bool useDepth, const std::function<void(vtkShaderProgram*)>& setUniforms, std::string& error);
+
+  /// Counters read back after the last Render().
+  const std::array<unsigned int, NumberOfCounters>& GetCounters() const { return this->Counters; }
+  /// Fragment capacity of the crossing list (grows with the need).
+  long long GetFragmentCapacity() const { return this->FragmentCapacity; }
+
+  /// Release every GL object (the context must still exist).
+  void Release();
+
+private:
+  void CaptureDepth(int x0, int y0, int width, int height);
+  void ReleaseDepth();
+  void BindBuffers();
+  void UnbindBuffers();
+  void UploadBuffer(int binding, const void* data, size_t bytes);
+
+  vtkWeakPointer<vtkOpenGLRenderWindow> Context;
+  unsigned int Buffers[kCountersBinding + 1] = {};
+  size_t BufferBytes[kCountersBinding + 1] = {};
+  unsigned int HeadTexture = 0;
+  int HeadSize[2] = { 0, 0 };
+  unsigned int VertexArray = 0;
+  vtkSmartPointer<vtkTextureObject> DepthTexture;
+  vtkSmartPointer<vtkTextureObject> DepthColorTexture;
+  vtkSmartPointer<vtkOpenGLFramebufferObject> DepthFramebuffer;
+  int DepthSize[2] = { 0, 0 };
+  long long MaxStorageBlockSize = 0;
+  long long FragmentCapacity = 0;
+  bool Supported = false;
+  std::array<unsigned int, NumberOfCounters> Counters{};
+};
+
+#endif
+// VTK-HeaderTest-Exclude: vtkHexVolumeRayCastPasses.h
