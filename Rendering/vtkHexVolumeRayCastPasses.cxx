@@ -1,5 +1,8 @@
 #include "vtkHexVolumeRayCastPasses.h"
 
+#include "vtkCamera.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
 #include "vtkOpenGLError.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -8,9 +11,61 @@
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
+#include "vtkVolume.h"
 #include "vtk_glew.h"
 
 #include <algorithm>
+
+namespace
+{
+// Column-major float copy of a vtkMatrix4x4 (VTK matrices are row-major).
+std::array<float, 16> ColumnMajor(vtkMatrix4x4* m)
+{
+  std::array<float, 16> out;
+  for (int row = 0; row < 4; ++row)
+  {
+    for (int col = 0; col < 4; ++col)
+    {
+      out[col * 4 + row] = static_cast<float>(m->GetElement(row, col));
+    }
+  }
+  return out;
+}
+}
+
+vtkHexVolumeRayCastPasses::Camera::Camera(vtkRenderer* ren, vtkVolume* vol, const double center[3])
+{
+  vtkNew<vtkMatrix4x4> centerToModel;
+  for (int c = 0; c < 3; ++c)
+  {
+    centerToModel->SetElement(c, 3, center[c]);
+  }
+  vtkNew<vtkMatrix4x4> modelToWorld;
+  modelToWorld->DeepCopy(vol->GetMatrix());
+  vtkMatrix4x4* worldToNDC =
+    ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  vtkNew<vtkMatrix4x4> modelToNDC;
+  vtkMatrix4x4::Multiply4x4(modelToWorld, centerToModel, modelToNDC);
+  vtkMatrix4x4::Multiply4x4(worldToNDC, modelToNDC, modelToNDC);
+  vtkNew<vtkMatrix4x4> ndcToModel;
+  vtkMatrix4x4::Invert(modelToNDC, ndcToModel);
+  this->ModelToNDC = ColumnMajor(modelToNDC);
+  this->NDCToModel = ColumnMajor(ndcToModel);
+  for (int row = 0; row < 3; ++row)
+  {
+    for (int col = 0; col < 3; ++col)
+    {
+      this->ModelToWorldLinear[col * 3 + row] = static_cast<float>(modelToWorld->GetElement(row, col));
+    }
+  }
+}
+
+void vtkHexVolumeRayCastPasses::Camera::SetUniforms(vtkShaderProgram* program)
+{
+  program->SetUniformMatrix4x4("ModelToNDC", this->ModelToNDC.data());
+  program->SetUniformMatrix4x4("NDCToModel", this->NDCToModel.data());
+  program->SetUniformMatrix3x3("ModelToWorldLinear", this->ModelToWorldLinear.data());
+}
 
 vtkHexVolumeRayCastPasses::vtkHexVolumeRayCastPasses() = default;
 

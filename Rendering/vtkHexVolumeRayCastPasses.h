@@ -33,6 +33,7 @@ class vtkOpenGLRenderWindow;
 class vtkRenderer;
 class vtkShaderProgram;
 class vtkTextureObject;
+class vtkVolume;
 
 class vtkHexVolumeRayCastPasses
 {
@@ -53,6 +54,20 @@ public:
   struct Shaders
   {
     std::string BoundaryVS, BoundaryGS, BoundaryFS, ResolveVS, ResolveFS;
+  };
+
+  /**
+   * The camera for the shaders, computed in double: centred model coordinates (model
+   * coordinates minus `center`, which keeps float precision for meshes far from the
+   * origin) to NDC and back, and the linear part of model to world (lengths).
+   */
+  struct Camera
+  {
+    std::array<float, 16> ModelToNDC;
+    std::array<float, 16> NDCToModel;
+    std::array<float, 9> ModelToWorldLinear;
+    Camera(vtkRenderer* ren, vtkVolume* vol, const double center[3]);
+    void SetUniforms(vtkShaderProgram* program);
   };
 
   vtkHexVolumeRayCastPasses();

@@ -66,19 +66,6 @@ std::string ExpandShader(const char* source)
   return s;
 }
 
-// Column-major float copy of a vtkMatrix4x4 (VTK matrices are row-major).
-std::array<float, 16> ColumnMajor(vtkMatrix4x4* m)
-{
-  std::array<float, 16> out;
-  for (int row = 0; row < 4; ++row)
-  {
-    for (int col = 0; col < 4; ++col)
-    {
-      out[col * 4 + row] = static_cast<float>(m->GetElement(row, col));
-    }
-  }
-  return out;
-}
 }
 
 class vtkHexahedralRayCastMapper::Internals
@@ -321,17 +308,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (impl.TransferFunctionUploadTime < impl.TransferFunction->GetMTime())
   {
-    const vtkLinearizedTransferFunction* tf = impl.TransferFunction;
-    std::vector<float> nodes;
-    for (int i = 0; i < tf->GetNumberOfNodes(); ++i)
-    {
-      double rgb[3];
-      tf->GetNodeColor(i, rgb);
-      for (double v : { tf->GetNodeScalar(i), tf->GetNodeExtinction(i), rgb[0], rgb[1], rgb[2] })
-      {
-        nodes.push_back(static_cast<float>(v));
-      }
-    }
+    const std::vector<float> nodes = impl.TransferFunction->GetShaderTable();
     impl.Passes.Upload(TransferFunctionBinding, nodes.data(), nodes.size() * sizeof(float));
     impl.TransferFunctionUploadTime = impl.TransferFunction->GetMTime();
     ++this->TransferFunctionUploadCount;
@@ -349,32 +326,8 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return; // nothing to draw
   }
 
-  // 4. Matrices, in double: centred model coordinates -> NDC, and back.
-  const double* center = impl.Mesh->GetCenter();
-  vtkNew<vtkMatrix4x4> centerToModel;
-  for (int c = 0; c < 3; ++c)
-  {
-    centerToModel->SetElement(c, 3, center[c]);
-  }
-  vtkNew<vtkMatrix4x4> modelToWorld;
-  modelToWorld->DeepCopy(vol->GetMatrix());
-  vtkMatrix4x4* worldToNDC =
-    ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
-  vtkNew<vtkMatrix4x4> modelToNDC;
-  vtkMatrix4x4::Multiply4x4(modelToWorld, centerToModel, modelToNDC);
-  vtkMatrix4x4::Multiply4x4(worldToNDC, modelToNDC, modelToNDC);
-  vtkNew<vtkMatrix4x4> ndcToModel;
-  vtkMatrix4x4::Invert(modelToNDC, ndcToModel);
-  std::array<float, 16> modelToNDCf = ColumnMajor(modelToNDC);
-  std::array<float, 16> ndcToModelf = ColumnMajor(ndcToModel);
-  float modelToWorldLinear[9];
-  for (int row = 0; row < 3; ++row)
-  {
-    for (int col = 0; col < 3; ++col)
-    {
-      modelToWorldLinear[col * 3 + row] = static_cast<float>(modelToWorld->GetElement(row, col));
-    }
-  }
+  // 4. Camera (in double, to the mesh centre) and integration settings for the shaders.
+  vtkHexVolumeRayCastPasses::Camera camera(ren, vol, impl.Mesh->GetCenter());
   const hvn::GaussLegendreRule& rule = hvn::GetGaussLegendreRule(this->QuadratureOrder);
   float glNodes[16] = {}, glWeights[16] = {};
   for (int i = 0; i < this->QuadratureOrder; ++i)
@@ -390,9 +343,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     program->SetUniform1fv("QuadratureNodes", 16, glNodes);
     program->SetUniform1fv("QuadratureWeights", 16, glWeights);
     program->SetUniformi("PsiTableSize", impl.Psi->GetSize());
-    program->SetUniformMatrix4x4("ModelToNDC", modelToNDCf.data());
-    program->SetUniformMatrix4x4("NDCToModel", ndcToModelf.data());
-    program->SetUniformMatrix3x3("ModelToWorldLinear", modelToWorldLinear);
+    camera.SetUniforms(program);
     program->SetUniformi("CellScalars", impl.Mesh->GetCellScalars() ? 1 : 0);
     program->SetUniformi("MaxSteps", maxSteps);
     program->SetUniformf("PatchSlack", 1e-4f);

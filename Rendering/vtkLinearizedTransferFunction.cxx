@@ -282,6 +282,21 @@ vtkHexVolumeNumerics::TransferFunctionView<float> vtkLinearizedTransferFunction:
   return view;
 }
 
+std::vector<float> vtkLinearizedTransferFunction::GetShaderTable() const
+{
+  std::vector<float> table;
+  table.reserve(5 * this->Scalars.size());
+  for (size_t i = 0; i < this->Scalars.size(); ++i)
+  {
+    for (double v : { this->Scalars[i], this->Extinctions[i], this->Colors[3 * i], this->Colors[3 * i + 1],
+           this->Colors[3 * i + 2] })
+    {
+      table.push_back(static_cast<float>(v));
+    }
+  }
+  return table;
+}
+
 void vtkLinearizedTransferFunction::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

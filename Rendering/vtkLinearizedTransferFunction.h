@@ -92,6 +92,8 @@ public:
   const std::vector<double>& GetScalars() const { return this->Scalars; }
   const std::vector<double>& GetColors() const { return this->Colors; }
   const std::vector<double>& GetExtinctions() const { return this->Extinctions; }
+  /// The table as the shaders read it: per node (s, tau, r, g, b) in float.
+  std::vector<float> GetShaderTable() const;
 #endif
 
 protected:

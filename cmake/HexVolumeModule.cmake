@@ -18,7 +18,8 @@ set(_hv_rendering_classes
   vtkLinearizedTransferFunction
   vtkPartialPreIntegrationTable
   vtkPreIntegrationTable3D
-  vtkPremultipliedOverBackground)
+  vtkPremultipliedOverBackground
+  vtkTetrahedralRayCastMapper)
 set(_hv_filters_classes
   vtkHexahedraToTetrahedra
   vtkHexahedralMeshReader
@@ -38,7 +39,8 @@ set(_hv_shader_headers)
 foreach (_hv_shader IN ITEMS
     vtkHexahedralRayCastBoundaryFS vtkHexahedralRayCastBoundaryGS vtkHexahedralRayCastBoundaryVS
     vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveFS vtkHexahedralRayCastResolveVS
-    vtkRayCastListCommon)
+    vtkRayCastListCommon vtkTetrahedralRayCastBoundaryFS vtkTetrahedralRayCastBoundaryVS
+    vtkTetrahedralRayCastCommon vtkTetrahedralRayCastResolveFS)
   vtk_encode_string(
     INPUT         "${_hv_root}/Rendering/glsl/${_hv_shader}.glsl"
     EXPORT_SYMBOL "HEXVOLUME_NO_EXPORT"

@@ -23,11 +23,13 @@ set(hexvolume_cxx_tests
   TestReferenceImage.cxx
   TestReferenceInvariance.cxx
   TestSegmentIntegration.cxx
-  TestSegmentSplitting.cxx)
+  TestSegmentSplitting.cxx
+  TestTetrahedralRayCastMapper.cxx
+  TestTetrahedralRayCastMapperImage.cxx)
 # Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
 set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
-  TestHexahedralRayCastMapperUploads)
+  TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
@@ -41,17 +43,24 @@ target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS HexVolumeCxxTests
   MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)
 
-# One source, two regression images: the mapper with each integration method.
-set(hexvolume_image_tests TestHexahedralRayCastMapperImage)
-foreach (method IN ITEMS Quadrature Adaptive)
-  string(TOLOWER "${method}" argument)
-  add_test(NAME "HexVolume::TestHexahedralRayCastMapper${method}Image"
-    COMMAND HexVolumeCxxTests TestHexahedralRayCastMapperImage ${argument}
+# One source, two regression images each: the hexahedral mapper with each
+# integration method, the tetrahedral one with each split.
+set(hexvolume_image_tests TestHexahedralRayCastMapperImage TestTetrahedralRayCastMapperImage)
+foreach (variant IN ITEMS
+    "TestHexahedralRayCastMapperImage;Quadrature;TestHexahedralRayCastMapperQuadratureImage"
+    "TestHexahedralRayCastMapperImage;Adaptive;TestHexahedralRayCastMapperAdaptiveImage"
+    "TestTetrahedralRayCastMapperImage;Five;TestTetrahedralRayCastMapperFiveImage"
+    "TestTetrahedralRayCastMapperImage;Six;TestTetrahedralRayCastMapperSixImage")
+  list(GET variant 0 function)
+  list(GET variant 1 argument)
+  list(GET variant 2 name)
+  string(TOLOWER "${argument}" argument)
+  add_test(NAME "HexVolume::${name}"
+    COMMAND HexVolumeCxxTests ${function} ${argument}
       -D "${HEXVOLUME_DATA_DIR}"
       -T "${HEXVOLUME_TEST_OUTPUT_DIR}"
-      -V "${HEXVOLUME_BASELINE_DIR}/TestHexahedralRayCastMapper${method}Image.png")
-  set_tests_properties("HexVolume::TestHexahedralRayCastMapper${method}Image" PROPERTIES
-    LABELS "HexVolume;cxx;window" TIMEOUT 600)
+      -V "${HEXVOLUME_BASELINE_DIR}/${name}.png")
+  set_tests_properties("HexVolume::${name}" PROPERTIES LABELS "HexVolume;cxx;window" TIMEOUT 600)
 endforeach ()
 
 foreach (test_file IN LISTS hexvolume_cxx_tests)

@@ -1,0 +1,105 @@
+// Declarations shared by the passes of vtkTetrahedralRayCastMapper (Espinha & Celes
+// 2005, appendix C). Per tetrahedron, 96 bytes: its four face planes, its four
+// neighbours and the gradient form of its linear scalar. Model coordinates relative
+// to the mesh centre. Bindings 0..6 (7 and 8: vtkRayCastListCommon.glsl).
+// Face f (opposite vertex f): n . x + w = 0 with n pointing out of the tetrahedron.
+layout(std430, binding = 0) readonly buffer PlanesBuffer { vec4 Planes[]; };
+// 4 per tetrahedron: (neighbour << 2) | neighbour's face, or -1 on the boundary.
+layout(std430, binding = 1) readonly buffer NeighborsBuffer { int Neighbors[]; };
+// s(x) = dot(Field.xyz, x) + Field.w.
+layout(std430, binding = 2) readonly buffer FieldBuffer { vec4 Field[]; };
+// Appendix A: per bin of the node range, the two nodes above its start and the two
+// below its end.
+layout(std430, binding = 3) readonly buffer ControlPointBuffer { vec4 ControlPoints[]; };
+layout(std430, binding = 4) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
+layout(std430, binding = 5) readonly buffer PsiBuffer { float PsiTable[]; };
+// Per boundary face: (tetrahedron << 2) | face, then its three corners.
+layout(std430, binding = 6) readonly buffer BoundaryBuffer { float BoundaryFaces[]; };
+
+//VTK::RayCastListCommon::Dec
+
+uniform int NumberOfNodes;
+uniform int PsiTableSize;
+uniform int ControlPointTableSize;
+uniform vec2 ControlPointRange;
+// Unused by this mapper, declared for the shared numerics.
+uniform int IntegrationMethod;
+uniform int QuadratureOrder;
+uniform float QuadratureNodes[16];
+uniform float QuadratureWeights[16];
+
+//VTK::HexVolumeNumerics::Dec
+
+const uint kBoundaryWords = 10u;
+
+// Ray parameter where the line o + t d meets face f of tetrahedron `tet`, and
+// dot(n, d) (> 0: leaving through it).
+float PlaneHit(uint tet, int f, vec3 o, vec3 d, out float facing)
+{
+  vec4 plane = Planes[4u * tet + uint(f)];
+  facing = dot(plane.xyz, d);
+  return -(dot(plane.xyz, o) + plane.w) / facing;
+}
+
+float FieldAt(uint tet, vec3 x)
+{
+  vec4 g = Field[tet];
+  return dot(g.xyz, x) + g.w;
+}
+
+// Appendix A lookups: the next node strictly above (below) s.
+int ControlPointBin(float s)
+{
+  float x = (s - ControlPointRange.x) / (ControlPointRange.y - ControlPointRange.x) * float(ControlPointTableSize);
+  return clamp(int(x), 0, ControlPointTableSize - 1);
+}
+
+float NextNodeAbove(float s)
+{
+  vec4 e = ControlPoints[ControlPointBin(s)];
+  return e.x > s ? e.x : e.y;
+}
+
+float NextNodeBelow(float s)
+{
+  vec4 e = ControlPoints[ControlPointBin(s)];
+  return e.z < s ? e.z : e.w;
+}
+
+// A segment of length D along which the scalar goes linearly from sF to sB: one
+// piece per transfer-function interval crossed (every node between sF and sB, then
+// the rest of the cell: the correction to table C.2), each by partial pre-integration.
+PieceResult IntegrateLinearSegment(float sF, float sB, float D)
+{
+  PieceResult acc = EmptyPiece();
+  if (NumberOfNodes == 0 || !(D > 0.0))
+  {
+    return acc;
+  }
+  bool increasing = sB >= sF;
+  float s = sF;
+  float x0 = 0.0;
+  for (int i = 0; i <= NumberOfNodes; ++i)
+  {
+    float next = increasing ? NextNodeAbove(s) : NextNodeBelow(s);
+    bool inside = increasing ? next < sB : next > sB;
+    float s1 = inside ? next : sB;
+    float x1 = inside ? (next - sF) / (sB - sF) : 1.0;
+    IntervalLinear tfi = IntervalFunctions(IntervalStartingAt(s, increasing));
+    float length = D * (x1 - x0);
+    float tauF = max(IntervalTau(tfi, s), 0.0);
+    float tauB = max(IntervalTau(tfi, s1), 0.0);
+    if (length > 0.0 && (tauF > 0.0 || tauB > 0.0))
+    {
+      float psi = LookupPsi(tauF * length, tauB * length);
+      CompositeFrontToBack(acc, PartialPreIntegration(IntervalKappa(tfi, s), IntervalKappa(tfi, s1), tauF, tauB, length, psi));
+    }
+    if (!inside)
+    {
+      break;
+    }
+    s = next;
+    x0 = x1;
+  }
+  return acc;
+}
