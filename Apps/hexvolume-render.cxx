@@ -8,6 +8,7 @@
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkHexahedraToTetrahedra.h"
 #include "vtkHexahedralMeshReader.h"
 #include "vtkHexahedralRayCastMapper.h"
 #include "vtkHexahedralReferenceRenderer.h"
@@ -24,6 +25,7 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
+#include "vtkTetrahedralRayCastMapper.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
@@ -193,6 +195,8 @@ struct Method
 const Method kMethods[] = {
   { "quadrature", "GPU ray casting of the hexahedra, Gauss-Legendre quadrature of order --order (default)" },
   { "adaptive", "GPU ray casting of the hexahedra, adaptive linear pieces with partial pre-integration" },
+  { "tet5", "hexahedra split into 5 tetrahedra (vtkHexahedraToTetrahedra), GPU tetrahedral ray casting" },
+  { "tet6", "hexahedra split into 6 tetrahedra (vtkHexahedraToTetrahedra), GPU tetrahedral ray casting" },
   { "reference", "CPU reference renderer: exact traversal and field, error-controlled (ground truth)" },
 };
 
@@ -657,8 +661,32 @@ RenderResult RenderReference(vtkUnstructuredGrid* grid, vtkDataArray* array, int
 RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int association,
   vtkVolumeProperty* property, vtkCamera* camera, const Options& o, OneLineOutputWindow* messages)
 {
-  vtkNew<vtkHexahedralRayCastMapper> mapper;
-  mapper->SetInputData(grid);
+  vtkSmartPointer<vtkUnstructuredGridVolumeMapper> mapper;
+  vtkNew<vtkHexahedralRayCastMapper> hexahedral;
+  vtkNew<vtkTetrahedralRayCastMapper> tetrahedral;
+  if (o.Method == "tet5" || o.Method == "tet6")
+  {
+    vtkNew<vtkHexahedraToTetrahedra> split;
+    split->SetInputData(grid);
+    split->SetSplitMode(o.Method == "tet5" ? vtkHexahedraToTetrahedra::FIVE : vtkHexahedraToTetrahedra::SIX);
+    split->Update();
+    tetrahedral->SetInputData(split->GetOutput());
+    mapper = tetrahedral.Get();
+  }
+  else
+  {
+    hexahedral->SetInputData(grid);
+    if (o.Method == "adaptive")
+    {
+      hexahedral->SetIntegrationMethodToAdaptiveLinear();
+    }
+    else
+    {
+      hexahedral->SetIntegrationMethodToQuadrature();
+      hexahedral->SetQuadratureOrder(o.Order);
+    }
+    mapper = hexahedral.Get();
+  }
   if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
   {
     mapper->SetScalarModeToUseCellFieldData();
@@ -668,15 +696,6 @@ RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int as
     mapper->SetScalarModeToUsePointFieldData();
   }
   mapper->SelectScalarArray(array->GetName());
-  if (o.Method == "adaptive")
-  {
-    mapper->SetIntegrationMethodToAdaptiveLinear();
-  }
-  else
-  {
-    mapper->SetIntegrationMethodToQuadrature();
-    mapper->SetQuadratureOrder(o.Order);
-  }
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   volume->SetProperty(property);
@@ -714,8 +733,16 @@ RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int as
   grab->Update();
   result.Frame = vtkSmartPointer<vtkImageData>::New();
   result.Frame->DeepCopy(grab->GetOutput());
-  result.LostRays = mapper->GetLastNumberOfLostRays();
-  result.BytesPerCell = mapper->GetUploadedBytesPerCell();
+  if (mapper == tetrahedral.Get())
+  {
+    result.LostRays = tetrahedral->GetLastNumberOfLostRays();
+    result.BytesPerCell = tetrahedral->GetUploadedBytesPerOriginalCell();
+  }
+  else
+  {
+    result.LostRays = hexahedral->GetLastNumberOfLostRays();
+    result.BytesPerCell = hexahedral->GetUploadedBytesPerCell();
+  }
   return result;
 }
 
