@@ -2,7 +2,7 @@ add_executable(hexvolume-render hexvolume-render.cxx)
 target_link_libraries(hexvolume-render PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
-  VTK::IOImage
+  VTK::FiltersCore VTK::IOImage
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::vtksys)
 target_compile_options(hexvolume-render PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS hexvolume-render MODULES HexVolume::HexVolume VTK::RenderingCore VTK::RenderingOpenGL2)

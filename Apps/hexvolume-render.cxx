@@ -22,8 +22,10 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkPremultipliedOverBackground.h"
+#include "vtkRegularGridRayCastMapper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkResampleToImage.h"
 #include "vtkSmartPointer.h"
 #include "vtkTetrahedralRayCastMapper.h"
 #include "vtkTimerLog.h"
@@ -171,6 +173,8 @@ struct Options
   std::string Array;
   std::string Method = "quadrature";
   int Order = 4;
+  int Resample[3] = { 64, 64, 64 };
+  double Step = 0.0; // 0: the regular methods' default
   int Width = 256;
   int Height = 256;
   double Azimuth = 30.0;
@@ -197,6 +201,8 @@ const Method kMethods[] = {
   { "adaptive", "GPU ray casting of the hexahedra, adaptive linear pieces with partial pre-integration" },
   { "tet5", "hexahedra split into 5 tetrahedra (vtkHexahedraToTetrahedra), GPU tetrahedral ray casting" },
   { "tet6", "hexahedra split into 6 tetrahedra (vtkHexahedraToTetrahedra), GPU tetrahedral ray casting" },
+  { "regular-post", "resampled onto a --resample grid (vtkResampleToImage), GPU ray marching, post-classification" },
+  { "regular-preint", "resampled onto a --resample grid, GPU ray marching, 3D pre-integration table" },
   { "reference", "CPU reference renderer: exact traversal and field, error-controlled (ground truth)" },
 };
 
@@ -216,6 +222,9 @@ void PrintHelp()
   }
   std::cout
     << "  --order N           Gauss-Legendre order of the quadrature method, 1..16 (default 4)\n"
+       "  --resample NxNxN    grid of the regular methods, in points (default 64x64x64)\n"
+       "  --step H            ray step of the regular methods, world units (default: half the\n"
+       "                      smallest grid spacing for regular-post, the spacing for regular-preint)\n"
        "  --size WxH          image size in pixels (default 256x256)\n"
        "  --azimuth DEG       camera azimuth about the mesh (default 30)\n"
        "  --elevation DEG     camera elevation (default 25)\n"
@@ -306,6 +315,33 @@ Options ParseArguments(int argc, char* argv[], bool& help)
       if (o.Order < 1 || o.Order > 16)
       {
         throw InputError("--order must be in 1..16");
+      }
+    }
+    else if (a == "--resample")
+    {
+      const std::string v = value();
+      const size_t x = v.find('x'), y = x == std::string::npos ? x : v.find('x', x + 1);
+      if (y == std::string::npos)
+      {
+        throw InputError("--resample needs NxNxN, got '" + v + "'");
+      }
+      o.Resample[0] = ParseInteger(a, v.substr(0, x));
+      o.Resample[1] = ParseInteger(a, v.substr(x + 1, y - x - 1));
+      o.Resample[2] = ParseInteger(a, v.substr(y + 1));
+      for (int n : o.Resample)
+      {
+        if (n < 2 || n > 1024)
+        {
+          throw InputError("--resample dimensions must be in 2..1024");
+        }
+      }
+    }
+    else if (a == "--step")
+    {
+      o.Step = ParseNumber(a, value());
+      if (!(o.Step > 0))
+      {
+        throw InputError("--step must be positive");
       }
     }
     else if (a == "--size")
@@ -661,10 +697,35 @@ RenderResult RenderReference(vtkUnstructuredGrid* grid, vtkDataArray* array, int
 RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int association,
   vtkVolumeProperty* property, vtkCamera* camera, const Options& o, OneLineOutputWindow* messages)
 {
-  vtkSmartPointer<vtkUnstructuredGridVolumeMapper> mapper;
+  vtkSmartPointer<vtkAbstractVolumeMapper> mapper;
   vtkNew<vtkHexahedralRayCastMapper> hexahedral;
   vtkNew<vtkTetrahedralRayCastMapper> tetrahedral;
-  if (o.Method == "tet5" || o.Method == "tet6")
+  vtkNew<vtkRegularGridRayCastMapper> regular;
+  if (o.Method == "regular-post" || o.Method == "regular-preint")
+  {
+    // vtkResampleToImage probes point and cell arrays alike into point data.
+    vtkNew<vtkResampleToImage> resample;
+    resample->SetInputDataObject(grid);
+    resample->SetSamplingDimensions(o.Resample[0], o.Resample[1], o.Resample[2]);
+    resample->Update();
+    vtkImageData* image = resample->GetOutput();
+    regular->SetInputData(image);
+    const double* spacing = image->GetSpacing();
+    const double h = std::min(spacing[0], std::min(spacing[1], spacing[2]));
+    if (o.Method == "regular-preint")
+    {
+      regular->SetClassificationToPreIntegrated();
+      regular->SetSampleDistance(o.Step > 0 ? o.Step : h);
+    }
+    else
+    {
+      regular->SetClassificationToPost();
+      regular->SetSampleDistance(o.Step > 0 ? o.Step : 0.5 * h);
+    }
+    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    mapper = regular.Get();
+  }
+  else if (o.Method == "tet5" || o.Method == "tet6")
   {
     vtkNew<vtkHexahedraToTetrahedra> split;
     split->SetInputData(grid);
@@ -733,7 +794,12 @@ RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int as
   grab->Update();
   result.Frame = vtkSmartPointer<vtkImageData>::New();
   result.Frame->DeepCopy(grab->GetOutput());
-  if (mapper == tetrahedral.Get())
+  if (mapper == regular.Get())
+  {
+    result.BytesPerCell = static_cast<double>(regular->GetUploadedBytes()) /
+      static_cast<double>(std::max<vtkIdType>(grid->GetNumberOfCells(), 1));
+  }
+  else if (mapper == tetrahedral.Get())
   {
     result.LostRays = tetrahedral->GetLastNumberOfLostRays();
     result.BytesPerCell = tetrahedral->GetUploadedBytesPerOriginalCell();

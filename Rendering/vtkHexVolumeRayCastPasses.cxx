@@ -222,7 +222,8 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   {
     return true;
   }
-  if (this->HeadSize[0] != width || this->HeadSize[1] != height)
+  const bool lists = !shaders.BoundaryFS.empty();
+  if (lists && (this->HeadSize[0] != width || this->HeadSize[1] != height))
   {
     if (this->HeadTexture)
     {
@@ -236,7 +237,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     this->HeadSize[1] = height;
   }
   const long long wanted = std::max<long long>(4LL * width * height, 1 << 16);
-  if (this->FragmentCapacity < wanted)
+  if (lists && this->FragmentCapacity < wanted)
   {
     this->FragmentCapacity = wanted;
     this->UploadBuffer(kFragmentsBinding, nullptr, static_cast<size_t>(this->FragmentCapacity) * 3 * sizeof(GLuint));
@@ -272,8 +273,9 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   state->vtkglDisable(GL_CULL_FACE);
   state->vtkglDepthMask(GL_FALSE);
 
-  // Boundary pass; repeated once with a larger list if it overflowed.
-  for (int attempt = 0; attempt < 2; ++attempt)
+  // Boundary pass (none for a mapper without one); repeated once with a larger list
+  // if it overflowed.
+  for (int attempt = 0; attempt < 2 && lists; ++attempt)
   {
     const GLuint zeros[NumberOfCounters] = {};
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[kCountersBinding]);

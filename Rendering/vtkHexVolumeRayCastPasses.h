@@ -92,9 +92,10 @@ public:
   /**
    * Run both passes in the renderer's viewport. `boundaryVertices` vertices are drawn in
    * the boundary pass as `boundaryMode` (GL_POINTS with a geometry shader, or
-   * GL_TRIANGLES); `setUniforms` is called for each program; the depth of what is drawn
-   * is captured first when `useDepth`. Returns false, with `error` set, on a shader
-   * that does not compile.
+   * GL_TRIANGLES); without a boundary fragment shader there is no boundary pass (a
+   * mapper that needs no crossing lists). `setUniforms` is called for each program;
+   * the depth of what is drawn is captured first when `useDepth`. Returns false, with
+   * `error` set, on a shader that does not compile.
    */
   bool Render(vtkRenderer* ren, const Shaders& shaders, unsigned int boundaryMode, long long boundaryVertices,
     bool useDepth, const std::function<void(vtkShaderProgram*)>& setUniforms, std::string& error);

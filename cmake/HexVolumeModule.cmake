@@ -19,6 +19,7 @@ set(_hv_rendering_classes
   vtkPartialPreIntegrationTable
   vtkPreIntegrationTable3D
   vtkPremultipliedOverBackground
+  vtkRegularGridRayCastMapper
   vtkTetrahedralRayCastMapper)
 set(_hv_filters_classes
   vtkHexahedraToTetrahedra
@@ -40,7 +41,7 @@ foreach (_hv_shader IN ITEMS
     vtkHexahedralRayCastBoundaryFS vtkHexahedralRayCastBoundaryGS vtkHexahedralRayCastBoundaryVS
     vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveFS vtkHexahedralRayCastResolveVS
     vtkRayCastListCommon vtkTetrahedralRayCastBoundaryFS vtkTetrahedralRayCastBoundaryVS
-    vtkTetrahedralRayCastCommon vtkTetrahedralRayCastResolveFS)
+    vtkTetrahedralRayCastCommon vtkTetrahedralRayCastResolveFS vtkRegularGridRayCastFS)
   vtk_encode_string(
     INPUT         "${_hv_root}/Rendering/glsl/${_hv_shader}.glsl"
     EXPORT_SYMBOL "HEXVOLUME_NO_EXPORT"

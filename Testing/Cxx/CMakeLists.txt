@@ -22,6 +22,8 @@ set(hexvolume_cxx_tests
   TestReferenceClosedForms.cxx
   TestReferenceImage.cxx
   TestReferenceInvariance.cxx
+  TestRegularGridRayCastMapper.cxx
+  TestRegularGridRayCastMapperImage.cxx
   TestSegmentIntegration.cxx
   TestSegmentSplitting.cxx
   TestTetrahedralRayCastMapper.cxx
@@ -29,7 +31,7 @@ set(hexvolume_cxx_tests
 # Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
 set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
-  TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper)
+  TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
@@ -38,19 +40,23 @@ target_link_libraries(HexVolumeCxxTests PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
   VTK::FiltersGeometry VTK::FiltersSources VTK::InteractionStyle VTK::RenderingCore VTK::RenderingVolume
-  VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::FiltersCore VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
 target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS HexVolumeCxxTests
-  MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)
 
 # One source, two regression images each: the hexahedral mapper with each
-# integration method, the tetrahedral one with each split.
-set(hexvolume_image_tests TestHexahedralRayCastMapperImage TestTetrahedralRayCastMapperImage)
+# integration method, the tetrahedral one with each split, the regular-grid one with
+# each classification.
+set(hexvolume_image_tests TestHexahedralRayCastMapperImage TestTetrahedralRayCastMapperImage
+  TestRegularGridRayCastMapperImage)
 foreach (variant IN ITEMS
     "TestHexahedralRayCastMapperImage;Quadrature;TestHexahedralRayCastMapperQuadratureImage"
     "TestHexahedralRayCastMapperImage;Adaptive;TestHexahedralRayCastMapperAdaptiveImage"
     "TestTetrahedralRayCastMapperImage;Five;TestTetrahedralRayCastMapperFiveImage"
-    "TestTetrahedralRayCastMapperImage;Six;TestTetrahedralRayCastMapperSixImage")
+    "TestTetrahedralRayCastMapperImage;Six;TestTetrahedralRayCastMapperSixImage"
+    "TestRegularGridRayCastMapperImage;Post;TestRegularGridRayCastMapperPostImage"
+    "TestRegularGridRayCastMapperImage;PreInt;TestRegularGridRayCastMapperPreIntImage")
   list(GET variant 0 function)
   list(GET variant 1 argument)
   list(GET variant 2 name)

@@ -1,0 +1,116 @@
+/**
+ * @class   vtkRegularGridRayCastMapper
+ * @brief   GPU ray marching of a regular grid (appendix D, corrected): the other comparison path.
+ *
+ * What a user of an image-data volume renderer does with a hexahedral mesh: resample it
+ * onto a vtkImageData (vtkResampleToImage; points outside the mesh are flagged in its
+ * "vtkValidPointMask" array) and march rays through the grid at a constant step,
+ * SampleDistance (world units). Rays enter and leave through the grid's box (appendix D
+ * renders the unit cube's front and back faces; the same interval is computed per pixel
+ * here). Samples are trilinear; a sample with a corner outside the mesh is empty, so
+ * the resampled volume has no material where the mesh has none.
+ *
+ * - POST classification (table D.2): the transfer function at each sample, the step's
+ *   opacity 1 - exp(-tau h) with tau = opacity / ScalarOpacityUnitDistance (the printed
+ *   table scales opacity linearly with the step, which is wrong for large steps).
+ * - PREINTEGRATED (tables D.1, D.3): each step's RGBA from vtkPreIntegrationTable3D,
+ *   indexed by front scalar, back scalar and step length, exact for a scalar linear
+ *   along the step; the table is rebuilt (incrementally) when the transfer function
+ *   changes, not when the camera moves.
+ *
+ * The transfer function is the one every HexVolume method uses. Point scalars only
+ * (selected as usual); the grid's direction matrix is taken as the identity.
+ */
+#ifndef vtkRegularGridRayCastMapper_h
+#define vtkRegularGridRayCastMapper_h
+
+#include "HexVolumeModule.h" // For export macro
+#include "vtkVolumeMapper.h"
+
+#include <memory> // For the internals
+
+class vtkImageData;
+class vtkPreIntegrationTable3D;
+
+class HEXVOLUME_EXPORT vtkRegularGridRayCastMapper : public vtkVolumeMapper
+{
+public:
+  static vtkRegularGridRayCastMapper* New();
+  vtkTypeMacro(vtkRegularGridRayCastMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum Classifications
+  {
+    POST = 0,
+    PREINTEGRATED = 1
+  };
+
+  ///@{
+  /// How samples are turned into colour (default POST).
+  vtkSetClampMacro(Classification, int, POST, PREINTEGRATED);
+  vtkGetMacro(Classification, int);
+  void SetClassificationToPost() { this->SetClassification(POST); }
+  void SetClassificationToPreIntegrated() { this->SetClassification(PREINTEGRATED); }
+  ///@}
+
+  ///@{
+  /// Step length in world units (default 0: half the smallest grid spacing).
+  vtkSetClampMacro(SampleDistance, double, 0.0, 1e300);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /// Rays stop once their opacity reaches this value (default 0.999).
+  vtkSetClampMacro(EarlyRayTerminationOpacity, double, 0.5, 1.0);
+  vtkGetMacro(EarlyRayTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /// Stop rays at the depth of opaque geometry already rendered (default on).
+  vtkSetMacro(UseDepthBuffer, bool);
+  vtkGetMacro(UseDepthBuffer, bool);
+  vtkBooleanMacro(UseDepthBuffer, bool);
+  ///@}
+
+  /// The 3D pre-integration table (resolution settings; built on demand).
+  vtkPreIntegrationTable3D* GetPreIntegrationTable();
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+  ///@{
+  /// Uploads and table builds so far, bytes on the GPU, the last frame's time.
+  vtkGetMacro(ScalarUploadCount, int);
+  vtkGetMacro(TransferFunctionUploadCount, int);
+  vtkGetMacro(TableBuildCount, int);
+  vtkGetMacro(LastTableBuildTime, double);
+  vtkGetMacro(UploadedBytes, vtkIdType);
+  vtkGetMacro(LastRenderTime, double);
+  ///@}
+
+protected:
+  vtkRegularGridRayCastMapper();
+  ~vtkRegularGridRayCastMapper() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
+  int Classification = POST;
+  double SampleDistance = 0.0;
+  double EarlyRayTerminationOpacity = 0.999;
+  bool UseDepthBuffer = true;
+  int ScalarUploadCount = 0;
+  int TransferFunctionUploadCount = 0;
+  int TableBuildCount = 0;
+  double LastTableBuildTime = 0.0;
+  vtkIdType UploadedBytes = 0;
+  double LastRenderTime = 0.0;
+
+  class Internals;
+  std::unique_ptr<Internals> Impl;
+
+private:
+  vtkRegularGridRayCastMapper(const vtkRegularGridRayCastMapper&) = delete;
+  void operator=(const vtkRegularGridRayCastMapper&) = delete;
+};
+
+#endif
