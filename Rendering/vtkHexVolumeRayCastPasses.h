@@ -48,6 +48,7 @@ public:
     LostRays,
     TruncatedPixels,
     StepLimitHits,
+    CellSegments,
     NumberOfCounters
   };
 

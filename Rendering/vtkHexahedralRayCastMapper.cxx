@@ -363,6 +363,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastNumberOfLostRays = counters[vtkHexVolumeRayCastPasses::LostRays];
   this->LastNumberOfTruncatedPixels = counters[vtkHexVolumeRayCastPasses::TruncatedPixels];
   this->LastNumberOfStepLimitHits = counters[vtkHexVolumeRayCastPasses::StepLimitHits];
+  this->LastNumberOfCellSegments = counters[vtkHexVolumeRayCastPasses::CellSegments];
   this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
 }
 

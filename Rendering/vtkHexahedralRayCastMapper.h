@@ -109,11 +109,13 @@ public:
   ///@{
   /// Statistics of the last frame: boundary crossings recorded, rays that lost their
   /// way (no exit found; 0 on a valid mesh), pixels with more crossings than the
-  /// resolve pass keeps, rays cut by the step limit, and the time Render() took.
+  /// resolve pass keeps, rays cut by the step limit, cell segments integrated (summed
+  /// over all rays: the work of the frame), and the time Render() took.
   vtkGetMacro(LastNumberOfCrossings, vtkIdType);
   vtkGetMacro(LastNumberOfLostRays, vtkIdType);
   vtkGetMacro(LastNumberOfTruncatedPixels, vtkIdType);
   vtkGetMacro(LastNumberOfStepLimitHits, vtkIdType);
+  vtkGetMacro(LastNumberOfCellSegments, vtkIdType);
   vtkGetMacro(LastRenderTime, double);
   ///@}
 
@@ -137,6 +139,7 @@ protected:
   vtkIdType LastNumberOfLostRays = 0;
   vtkIdType LastNumberOfTruncatedPixels = 0;
   vtkIdType LastNumberOfStepLimitHits = 0;
+  vtkIdType LastNumberOfCellSegments = 0;
   double LastRenderTime = 0.0;
 
   class Internals;

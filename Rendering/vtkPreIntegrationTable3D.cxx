@@ -133,31 +133,55 @@ vtkIdType vtkPreIntegrationTable3D::Build(vtkLinearizedTransferFunction* tf, vtk
   auto gridIndex = [s0, ds, n](double s) { return std::min(std::max((s - s0) / ds, -1.0), double(n)); };
   const int iLo = std::max(0, static_cast<int>(std::floor(gridIndex(lo))));
   const int iHi = std::min(n - 1, static_cast<int>(std::ceil(gridIndex(hi))));
-  std::vector<vtkIdType> counts(static_cast<size_t>(m) * n, 0);
-  vtkSMPTools::For(0, static_cast<vtkIdType>(m) * n, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType row = begin; row < end; ++row)
+  // Entries of one (front, back) pair share their pieces (the scalar is linear along
+  // the step, so the node crossings sit at the same fractions whatever its length):
+  // split once, then integrate every length, piece by piece, as IntegrateSegment does.
+  std::vector<vtkIdType> counts(static_cast<size_t>(n) * n, 0);
+  vtkSMPTools::For(0, static_cast<vtkIdType>(n) * n, [&](vtkIdType begin, vtkIdType end) {
+    struct Piece
     {
-      const int k = static_cast<int>(row / n);
-      const int j = static_cast<int>(row % n);
-      const double length = k * dl;
-      for (int i = 0; i < n; ++i)
+      double Start, End;
+      hvn::IntervalLinear<double> Functions;
+    };
+    std::vector<Piece> pieces;
+    for (vtkIdType pair = begin; pair < end; ++pair)
+    {
+      const int j = static_cast<int>(pair / n);
+      const int i = static_cast<int>(pair % n);
+      // The interval [min(i,j), max(i,j)] meets [iLo, iHi] unless both lie on one side.
+      if ((i < iLo && j < iLo) || (i > iHi && j > iHi))
       {
-        // The interval [min(i,j), max(i,j)] meets [iLo, iHi] unless both lie on one side.
-        if ((i < iLo && j < iLo) || (i > iHi && j > iHi))
+        continue;
+      }
+      const double sf = s0 + i * ds;
+      const double sb = s0 + j * ds;
+      const double c[4] = { sf, sb - sf, 0.0, 0.0 };
+      pieces.clear();
+      if (view.NumberOfNodes > 0)
+      {
+        hvn::ForEachPiece(c, view, [&](double la, double lb, int interval) {
+          pieces.push_back(Piece{ la, lb, hvn::IntervalFunctions(view, interval) });
+        });
+      }
+      for (int k = 0; k < m; ++k)
+      {
+        const double length = k * dl;
+        hvn::PieceResult<double> r;
+        if (length > 0.0)
         {
-          continue;
+          for (const Piece& piece : pieces)
+          {
+            hvn::CompositeFrontToBack(
+              r, hvn::IntegratePiece(c, piece.Start, piece.End, length, piece.Functions, integrator));
+          }
         }
-        const double sf = s0 + i * ds;
-        const double sb = s0 + j * ds;
-        const double c[4] = { sf, sb - sf, 0.0, 0.0 };
-        const hvn::PieceResult<double> r = hvn::IntegrateSegment(c, length, view, integrator);
-        float* e = table + 4 * (size_t(row) * n + i);
+        float* e = table + 4 * ((size_t(k) * n + j) * n + i);
         e[0] = static_cast<float>(r.Color.x);
         e[1] = static_cast<float>(r.Color.y);
         e[2] = static_cast<float>(r.Color.z);
         e[3] = static_cast<float>(1.0 - r.Transmittance);
-        ++counts[row];
       }
+      counts[pair] = m;
     }
   });
   vtkIdType updated = 0;

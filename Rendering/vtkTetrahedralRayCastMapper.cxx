@@ -481,6 +481,7 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastNumberOfCrossings = counters[vtkHexVolumeRayCastPasses::Crossings];
   this->LastNumberOfLostRays = counters[vtkHexVolumeRayCastPasses::LostRays];
   this->LastNumberOfTruncatedPixels = counters[vtkHexVolumeRayCastPasses::TruncatedPixels];
+  this->LastNumberOfCellSegments = counters[vtkHexVolumeRayCastPasses::CellSegments];
   this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
 }
 

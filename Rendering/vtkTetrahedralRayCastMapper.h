@@ -78,6 +78,7 @@ public:
   vtkGetMacro(LastNumberOfCrossings, vtkIdType);
   vtkGetMacro(LastNumberOfLostRays, vtkIdType);
   vtkGetMacro(LastNumberOfTruncatedPixels, vtkIdType);
+  vtkGetMacro(LastNumberOfCellSegments, vtkIdType);
   vtkGetMacro(LastRenderTime, double);
   ///@}
 
@@ -97,6 +98,7 @@ protected:
   vtkIdType LastNumberOfCrossings = 0;
   vtkIdType LastNumberOfLostRays = 0;
   vtkIdType LastNumberOfTruncatedPixels = 0;
+  vtkIdType LastNumberOfCellSegments = 0;
   double LastRenderTime = 0.0;
 
   class Internals;

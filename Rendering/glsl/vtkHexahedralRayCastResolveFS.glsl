@@ -113,11 +113,14 @@ bool InsideCell(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1)
 
 // Walk and integrate from (cell, entryFace, t0, p0) until the ray leaves the mesh,
 // reaches tMax or becomes opaque. Returns the ray parameter where it stopped.
+uint CellSegments = 0u; // cells this pixel's ray crossed, summed into Counters[4] once
+
 float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, float worldLength,
   float tMax, inout PieceResult acc)
 {
   for (int step = 0; step < MaxSteps; ++step)
   {
+    ++CellSegments;
     Cell c = LoadCell(cell);
     vec3 exitHit;
     Face exitFace;
@@ -268,5 +271,6 @@ void main()
     }
     tCurrent = Traverse(cell, face, h.x, FaceParametric(entry, h.yz), o, d, worldLength, tMax, acc);
   }
+  atomicAdd(Counters[4], CellSegments);
   fragOutput0 = vec4(acc.Color, 1.0 - acc.Transmittance);
 }

@@ -41,11 +41,14 @@ int NextFace(uint tet, int entryFace, vec3 o, vec3 d, float t0, bool forward, ou
   return face;
 }
 
+uint CellSegments = 0u; // tetrahedra this pixel's ray crossed, summed into Counters[4] once
+
 float Traverse(uint tet, int entryFace, float t0, vec3 o, vec3 d, float worldLength, float tMax,
   inout PieceResult acc)
 {
   for (int step = 0; step < MaxSteps; ++step)
   {
+    ++CellSegments;
     float t1;
     int face = NextFace(tet, entryFace, o, d, t0, true, t1);
     if (face < 0)
@@ -151,5 +154,6 @@ void main()
     }
     tCurrent = Traverse(cellFace >> 2, int(cellFace & 3u), crossingT[k], o, d, worldLength, tMax, acc);
   }
+  atomicAdd(Counters[4], CellSegments);
   fragOutput0 = vec4(acc.Color, 1.0 - acc.Transmittance);
 }

@@ -12,3 +12,11 @@ foreach (test IN ITEMS TestPythonPipeline TestCommandLine TestReferenceRealData 
   set_tests_properties("HexVolume::Python::${test}" PROPERTIES
     ENVIRONMENT "${_hv_python_env}" LABELS "HexVolume;python" TIMEOUT 600)
 endforeach ()
+
+# The benchmark's smoke mode (seconds): every stage runs and writes its outputs; the
+# real runs are scripts/bench (--quick, or the full run), never timed tests.
+add_test(NAME "HexVolume::BenchmarkSmoke"
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/../Benchmark/hexvolume_bench.py" --smoke
+    --output "${HEXVOLUME_TEST_OUTPUT_DIR}/bench-smoke")
+set_tests_properties("HexVolume::BenchmarkSmoke" PROPERTIES
+  ENVIRONMENT "${_hv_python_env}" LABELS "HexVolume;python;window" TIMEOUT 600)

@@ -1,0 +1,699 @@
+#!/usr/bin/python3
+"""HexVolume speed/accuracy benchmark (run by scripts/bench).
+
+For each dataset and method: a fixed camera path (azimuth steps around the mesh),
+first frame timed apart (uploads, table builds), then the median and maximum time per
+frame over the path; GPU bytes uploaded; and the error of the first frame against
+vtkHexahedralReferenceRenderer. Errors are measured on 8-bit RGB images over a black
+background (the framebuffer against the reference composited the same way), over
+all pixels and channels, in units of 1/255. VTK's own mappers render the same data
+as users get them (tetrahedralised, or resampled), with the same transfer function
+(for vtkGPUVolumeRayCastMapper the opacity is converted to its convention:
+alpha_img = 1 - exp(-alpha), brief section 1).
+
+Writes results.csv, results.md and PNG plots to the output folder (default bench/).
+Speeds are ratios from one run on one machine: read them as such.
+"""
+import argparse
+import csv
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+import vtk  # noqa: F401  (ParaView's VTK: every module this script names)
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+import hexvolume
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+
+
+# ----------------------------------------------------------------------------
+# Datasets
+
+def read_mesh(path):
+    reader = hexvolume.vtkHexahedralMeshReader()
+    reader.SetFileName(path)
+    reader.Update()
+    grid = vtk.vtkUnstructuredGrid()
+    grid.ShallowCopy(reader.GetOutput())
+    return grid
+
+
+def test_mesh(resolution=None):
+    source = hexvolume.vtkHexahedralTestMeshSource()
+    if resolution:
+        source.SetResolution(*resolution)
+    source.Update()
+    grid = vtk.vtkUnstructuredGrid()
+    grid.ShallowCopy(source.GetOutput())
+    return grid
+
+
+def datasets(data_dir, names):
+    table = {
+        "builtin": (lambda: test_mesh(), "Scalar"),
+        "bluntfin": (lambda: read_mesh(os.path.join(data_dir, "bluntfin", "bluntfin.vts")), "Density"),
+        "disk_out_ref": (lambda: read_mesh(os.path.join(data_dir, "disk_out_ref", "disk_out_ref.vtu")), "Temp"),
+        "office": (lambda: read_mesh(os.path.join(data_dir, "office", "office.binary.vtk")), "scalars"),
+    }
+    for name in names:
+        make, array = table[name]
+        yield name, make(), array
+
+
+def volume_property(grid, array):
+    """ParaView's default map (cool to warm, diverging; opacity ramp 0 to 1) and the
+    unit distance hexvolume-render uses (bounds diagonal / cells^(1/3))."""
+    lo, hi = grid.GetPointData().GetArray(array).GetRange()
+    color = vtk.vtkColorTransferFunction()
+    color.SetColorSpaceToDiverging()
+    color.AddRGBPoint(lo, 0.231, 0.299, 0.754)
+    color.AddRGBPoint(0.5 * (lo + hi), 0.865, 0.865, 0.865)
+    color.AddRGBPoint(hi, 0.706, 0.016, 0.150)
+    opacity = vtk.vtkPiecewiseFunction()
+    opacity.AddPoint(lo, 0.0)
+    opacity.AddPoint(hi, 1.0)
+    prop = vtk.vtkVolumeProperty()
+    prop.SetColor(color)
+    prop.SetScalarOpacity(opacity)
+    prop.SetInterpolationTypeToLinear()
+    b = grid.GetBounds()
+    diagonal = math.sqrt((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2)
+    prop.SetScalarOpacityUnitDistance(diagonal / max(grid.GetNumberOfCells(), 1) ** (1.0 / 3.0))
+    return prop
+
+
+def image_mapper_property(prop, array_range):
+    """The same optical model in vtkGPUVolumeRayCastMapper's opacity convention."""
+    converted = vtk.vtkVolumeProperty()
+    converted.SetColor(prop.GetRGBTransferFunction())
+    opacity = vtk.vtkPiecewiseFunction()
+    alpha = prop.GetScalarOpacity()
+    lo, hi = array_range
+    for i in range(257):
+        s = lo + (hi - lo) * i / 256.0
+        opacity.AddPoint(s, 1.0 - math.exp(-alpha.GetValue(s)))
+    converted.SetScalarOpacity(opacity)
+    converted.SetScalarOpacityUnitDistance(prop.GetScalarOpacityUnitDistance())
+    converted.SetInterpolationTypeToLinear()
+    return converted
+
+
+def aim_camera(camera, bounds):
+    center = [0.5 * (bounds[2 * c] + bounds[2 * c + 1]) for c in range(3)]
+    radius = 0.5 * math.sqrt(sum((bounds[2 * c + 1] - bounds[2 * c]) ** 2 for c in range(3)))
+    distance = radius / math.sin(math.radians(15.0))
+    camera.SetViewAngle(30.0)
+    camera.SetFocalPoint(center)
+    camera.SetPosition(center[0], center[1] - distance, center[2])
+    camera.SetViewUp(0, 0, 1)
+    camera.Azimuth(30.0)
+    camera.Elevation(25.0)
+    camera.OrthogonalizeViewUp()
+    camera.SetClippingRange(max(distance - 1.05 * radius, 1e-3 * distance), distance + 1.05 * radius)
+
+
+# ----------------------------------------------------------------------------
+# Methods: each returns (mapper, property, preprocessing seconds, statistics function)
+
+def hexahedral(order=None):
+    def make(grid, array, prop):
+        mapper = hexvolume.vtkHexahedralRayCastMapper()
+        mapper.SetInputData(grid)
+        if order is None:
+            mapper.SetIntegrationMethodToAdaptiveLinear()
+        else:
+            mapper.SetIntegrationMethodToQuadrature()
+            mapper.SetQuadratureOrder(order)
+        select(mapper, array)
+        return mapper, prop, 0.0, lambda: hexvolume_stats(mapper, mapper.GetUploadedBytesPerCell())
+    return make
+
+
+def tetrahedral(five):
+    def make(grid, array, prop):
+        start = time.perf_counter()
+        split = hexvolume.vtkHexahedraToTetrahedra()
+        split.SetInputData(grid)
+        split.SetSplitMode(split.FIVE if five else split.SIX)
+        split.Update()
+        prep = time.perf_counter() - start
+        mapper = hexvolume.vtkTetrahedralRayCastMapper()
+        mapper.SetInputData(split.GetOutput())
+        select(mapper, array)
+        return mapper, prop, prep, lambda: hexvolume_stats(mapper, mapper.GetUploadedBytesPerOriginalCell())
+    return make
+
+
+def resample(grid, n):
+    start = time.perf_counter()
+    f = vtk.vtkResampleToImage()
+    f.SetInputDataObject(grid)
+    f.SetSamplingDimensions(n, n, n)
+    f.Update()
+    image = vtk.vtkImageData()
+    image.ShallowCopy(f.GetOutput())
+    return image, time.perf_counter() - start
+
+
+def regular(n, preintegrated):
+    def make(grid, array, prop):
+        image, prep = resample(grid, n)
+        mapper = hexvolume.vtkRegularGridRayCastMapper()
+        mapper.SetInputData(image)
+        h = min(image.GetSpacing())
+        if preintegrated:
+            mapper.SetClassificationToPreIntegrated()
+            mapper.SetSampleDistance(h)
+        else:
+            mapper.SetClassificationToPost()
+            mapper.SetSampleDistance(0.5 * h)
+        select(mapper, array)
+        cells = grid.GetNumberOfCells()
+        return mapper, prop, prep, lambda: {
+            "bytes_per_cell": mapper.GetUploadedBytes() / cells, "bytes_total": mapper.GetUploadedBytes(),
+            "table_build_s": mapper.GetLastTableBuildTime() if preintegrated else ""}
+    return make
+
+
+def vtk_tetrahedralised(mapper_class):
+    def make(grid, array, prop):
+        start = time.perf_counter()
+        tets = vtk.vtkDataSetTriangleFilter()
+        tets.SetInputData(grid)
+        tets.TetrahedraOnlyOn()
+        tets.Update()
+        prep = time.perf_counter() - start
+        mapper = mapper_class()
+        mapper.SetInputData(tets.GetOutput())
+        select(mapper, array)
+        return mapper, prop, prep, lambda: {}
+    return make
+
+
+def vtk_zsweep(grid, array, prop):
+    mapper = vtk.vtkUnstructuredGridVolumeZSweepMapper()
+    mapper.SetInputData(grid)
+    select(mapper, array)
+    return mapper, prop, 0.0, lambda: {}
+
+
+def vtk_gpu(n):
+    def make(grid, array, prop):
+        image, prep = resample(grid, n)
+        mapper = vtk.vtkGPUVolumeRayCastMapper()
+        mapper.SetInputData(image)
+        mapper.AutoAdjustSampleDistancesOff()
+        mapper.SetSampleDistance(0.5 * min(image.GetSpacing()))
+        select(mapper, array)
+        rng = grid.GetPointData().GetArray(array).GetRange()
+        return mapper, image_mapper_property(prop, rng), prep, lambda: {}
+    return make
+
+
+def select(mapper, array):
+    mapper.SetScalarModeToUsePointFieldData()
+    mapper.SelectScalarArray(array)
+
+
+def hexvolume_stats(mapper, per_cell):
+    return {"bytes_per_cell": per_cell, "bytes_total": mapper.GetUploadedBytes(),
+            "lost_rays": mapper.GetLastNumberOfLostRays(), "cell_segments": mapper.GetLastNumberOfCellSegments()}
+
+
+def methods(regular_sizes, gpu_size):
+    m = [("hex-quadrature-%d" % n, "HexVolume", hexahedral(n)) for n in (1, 2, 4, 8, 16)]
+    m.append(("hex-adaptive", "HexVolume", hexahedral(None)))
+    m.append(("tet5", "HexVolume", tetrahedral(True)))
+    m.append(("tet6", "HexVolume", tetrahedral(False)))
+    for n in regular_sizes:
+        m.append(("regular-post-%d" % n, "HexVolume", regular(n, False)))
+        m.append(("regular-preint-%d" % n, "HexVolume", regular(n, True)))
+    m.append(("vtk-projected-tetrahedra", "VTK", vtk_tetrahedralised(vtk.vtkProjectedTetrahedraMapper)))
+    m.append(("vtk-bunyk-raycast", "VTK", vtk_tetrahedralised(vtk.vtkUnstructuredGridVolumeRayCastMapper)))
+    m.append(("vtk-zsweep", "VTK", vtk_zsweep))
+    m.append(("vtk-gpu-resampled-%d" % gpu_size, "VTK", vtk_gpu(gpu_size)))
+    return m
+
+
+# ----------------------------------------------------------------------------
+# Rendering and measuring
+
+class Stage:
+    """One offscreen window for the whole run (several windows in one process are
+    fragile under Xvfb), one renderer, one volume whose mapper changes."""
+
+    def __init__(self, size):
+        self.window = vtk.vtkRenderWindow()
+        self.window.SetOffScreenRendering(1)
+        self.window.SetMultiSamples(0)
+        self.renderer = vtk.vtkRenderer()
+        self.renderer.SetBackground(0, 0, 0)
+        self.window.AddRenderer(self.renderer)
+        self.volume = vtk.vtkVolume()
+        self.renderer.AddVolume(self.volume)
+        self.errors = []
+        self.resize(size)
+
+    def resize(self, size):
+        self.size = size
+        self.window.SetSize(size, size)
+
+    def render(self):
+        start = time.perf_counter()
+        self.window.Render()
+        self.window.WaitForCompletion()
+        return time.perf_counter() - start
+
+    def grab(self):
+        grab = vtk.vtkWindowToImageFilter()
+        grab.SetInput(self.window)
+        grab.SetInputBufferTypeToRGB()
+        grab.ReadFrontBufferOff()
+        grab.ShouldRerenderOff()
+        grab.Update()
+        image = vtk.vtkImageData()
+        image.DeepCopy(grab.GetOutput())
+        return image
+
+    def renderer_string(self):
+        text = self.window.ReportCapabilities() or ""
+        for line in text.splitlines():
+            if "renderer string" in line:
+                return line.split(":", 1)[1].strip()
+        return "unknown"
+
+
+def watch_errors(obj, sink):
+    def on_error(caller, event):
+        sink.append("%s: %s" % (caller.GetClassName(), event))
+    obj.AddObserver("ErrorEvent", on_error)
+    obj.AddObserver("WarningEvent", lambda c, e: None)
+
+
+def reference_image(grid, array, prop, camera, size, tolerance):
+    renderer = hexvolume.vtkHexahedralReferenceRenderer()
+    renderer.SetInputData(grid)
+    renderer.SetInputArrayToProcess(0, 0, 0, 0, array)
+    renderer.SetVolumeProperty(prop)
+    renderer.SetCamera(camera)
+    renderer.SetImageSize(size, size)
+    renderer.SetErrorTolerance(tolerance)
+    renderer.Update()
+    over = hexvolume.vtkPremultipliedOverBackground()
+    over.SetInputConnection(renderer.GetOutputPort())
+    over.Update()
+    image = vtk.vtkImageData()
+    image.DeepCopy(over.GetOutput())
+    return image, renderer.GetLastRenderTime()
+
+
+def errors_8bit(a, b):
+    x = vtk_to_numpy(a.GetPointData().GetScalars()).astype(np.float64)[:, :3]
+    y = vtk_to_numpy(b.GetPointData().GetScalars()).astype(np.float64)[:, :3]
+    rmse = float(np.sqrt(np.mean((x - y) ** 2)))
+    psnr = float("inf") if rmse == 0 else 20.0 * math.log10(255.0 / rmse)
+    return rmse, float(np.max(np.abs(x - y))), psnr
+
+
+def rss_mib():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return 0.0
+
+
+def measure(stage, grid, array, prop, make, frames, reference=None):
+    """Render the camera path with one method; return a row of measurements."""
+    camera = stage.renderer.GetActiveCamera()
+    aim_camera(camera, grid.GetBounds())
+    errors = []
+    mapper, method_prop, prep, stats = make(grid, array, prop)
+    watch_errors(mapper, errors)
+    stage.volume.SetMapper(mapper)
+    stage.volume.SetProperty(method_prop)
+    first = stage.render()
+    row = {"prep_s": prep, "first_frame_s": first}
+    if reference is not None:
+        row["rmse"], row["max_error"], row["psnr"] = errors_8bit(stage.grab(), reference)
+    times = []
+    for _ in range(frames):
+        camera.Azimuth(360.0 / frames)
+        times.append(stage.render())
+    row["median_frame_s"] = statistics.median(times)
+    row["max_frame_s"] = max(times)
+    row["fps"] = 1.0 / row["median_frame_s"]
+    row.update(stats())
+    row["rss_mib"] = rss_mib()
+    row["errors"] = len(errors)
+    mapper.ReleaseGraphicsResources(stage.window)
+    stage.volume.SetMapper(None)
+    return row
+
+
+# ----------------------------------------------------------------------------
+# Tables
+
+def table_timings(grid, array, prop):
+    psi = hexvolume.vtkPartialPreIntegrationTable()
+    psi.Build()
+    tf = hexvolume.vtkLinearizedTransferFunction()
+    tf.Build(prop, 0)
+    table = hexvolume.vtkPreIntegrationTable3D()
+    table.SetScalarResolution(128)
+    table.SetLengthResolution(128)
+    table.SetScalarRange(grid.GetPointData().GetArray(array).GetRange())
+    table.SetMaximumLength(prop.GetScalarOpacityUnitDistance())
+    table.Build(tf, psi)
+    full = table.GetLastBuildTime()
+    # A transfer-function edit: the colour of the top node changes (the table changes
+    # only for steps that reach the upper half of the range).
+    lo, hi = grid.GetPointData().GetArray(array).GetRange()
+    color = prop.GetRGBTransferFunction()
+    top = [0.0] * 6
+    color.GetNodeValue(color.GetSize() - 1, top)
+    color.AddRGBPoint(hi, 0.8, 0.1, 0.1)
+    tf.Build(prop, 0)
+    updated = table.Build(tf, psi)
+    incremental = table.GetLastBuildTime()
+    color.AddRGBPoint(hi, top[1], top[2], top[3])
+    return {"psi_size": psi.GetSize(), "psi_build_s": psi.GetLastBuildTime(),
+            "table3d_entries": 128 ** 3, "table3d_full_s": full,
+            "table3d_edit_s": incremental, "table3d_edit_entries": updated}
+
+
+# ----------------------------------------------------------------------------
+# Output
+
+COLUMNS = ["series", "dataset", "cells", "method", "family", "size", "prep_s", "first_frame_s", "median_frame_s",
+           "max_frame_s", "fps", "bytes_per_cell", "bytes_total", "rmse", "max_error", "psnr", "lost_rays",
+           "cell_segments", "table_build_s", "rss_mib", "errors"]
+
+
+def fmt(value, digits=3):
+    if value == "" or value is None:
+        return ""
+    if isinstance(value, float):
+        if math.isinf(value):
+            return "inf"
+        if value != 0 and (abs(value) < 1e-3 or abs(value) >= 1e5):
+            return "%.*g" % (digits, value)
+        return "%.*f" % (digits, value)
+    return str(value)
+
+
+def write_csv(path, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: row.get(k, "") for k in COLUMNS})
+
+
+def pareto(points):
+    """Indices of the points not beaten in both time and error."""
+    front = []
+    for i, (t, e) in enumerate(points):
+        if not any((t2 <= t and e2 <= e) and (t2 < t or e2 < e) for j, (t2, e2) in enumerate(points) if j != i):
+            front.append(i)
+    return sorted(front, key=lambda i: points[i][0])
+
+
+def plot(out, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    files = []
+    accuracy = [r for r in rows if r["series"] == "accuracy" and r.get("rmse", "") != ""]
+    names = sorted({r["dataset"] for r in accuracy}, key=lambda n: [r["dataset"] for r in accuracy].index(n))
+    if names:
+        fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 4.6), squeeze=False)
+        for ax, name in zip(axes[0], names):
+            subset = [r for r in accuracy if r["dataset"] == name]
+            pts = [(r["median_frame_s"], max(r["rmse"], 1e-3)) for r in subset]
+            for r, (t, e) in zip(subset, pts):
+                ax.scatter(t, e, marker="o" if r["family"] == "HexVolume" else "s",
+                           color="tab:blue" if r["family"] == "HexVolume" else "tab:orange")
+                ax.annotate(r["method"], (t, e), fontsize=6, xytext=(3, 2), textcoords="offset points")
+            front = pareto(pts)
+            ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "k--", linewidth=0.8, label="Pareto front")
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("median time per frame (s)")
+            ax.set_ylabel("RMSE vs reference (8-bit, /255)")
+            ax.set_title("%s (%d cells, %dx%d)" % (name, subset[0]["cells"], subset[0]["size"], subset[0]["size"]))
+            ax.grid(True, which="both", linewidth=0.3)
+            ax.legend(fontsize=7, loc="upper right")
+        fig.tight_layout()
+        path = os.path.join(out, "error_vs_time.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        files.append(path)
+    for series, key, xlabel in (("cells", "cells", "cells"), ("image", "size", "image size (pixels per side)")):
+        subset = [r for r in rows if r["series"] == "scaling-" + series]
+        if not subset:
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(10.4, 4.2))
+        for method in sorted({r["method"] for r in subset}):
+            rs = sorted([r for r in subset if r["method"] == method], key=lambda r: r[key])
+            axes[0].plot([r[key] for r in rs], [r["median_frame_s"] for r in rs], "o-", label=method)
+            with_bytes = [r for r in rs if r.get("bytes_total", "") != ""]
+            if with_bytes:
+                axes[1].plot([r[key] for r in with_bytes], [r["bytes_total"] / 2 ** 20 for r in with_bytes], "o-",
+                             label=method + " (GPU)")
+            axes[1].plot([r[key] for r in rs], [r["rss_mib"] for r in rs], ":", label=method + " (process RSS)")
+        for ax, ylabel in zip(axes, ("median time per frame (s)", "memory (MiB)")):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(ylabel)
+            ax.grid(True, which="both", linewidth=0.3)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        path = os.path.join(out, "scaling_%s.png" % series)
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        files.append(path)
+    return files
+
+
+def find(rows, dataset, method, series="accuracy"):
+    for r in rows:
+        if r["series"] == series and r["dataset"] == dataset and r["method"] == method:
+            return r
+    return None
+
+
+def targets(rows, tables):
+    """The issue's targets as ratios from this run (met or missed, with the numbers)."""
+    lines = []
+
+    def verdict(ok):
+        return "met" if ok else "**missed**"
+
+    for dataset in sorted({r["dataset"] for r in rows if r["series"] == "accuracy"}):
+        pt = find(rows, dataset, "vtk-projected-tetrahedra")
+        ad = find(rows, dataset, "hex-adaptive")
+        q4 = find(rows, dataset, "hex-quadrature-4")
+        if not (pt and ad and q4):
+            continue
+        speed = pt["median_frame_s"] / ad["median_frame_s"]
+        accuracy = pt["rmse"] / max(ad["rmse"], 1e-9)
+        lines.append("- %s at %dx%d: adaptive linear runs at %.2fx the frame rate of vtkProjectedTetrahedraMapper "
+                     "(target >= 3x: %s) with %.1fx lower RMSE (%.2f vs %.2f /255; target >= 10x: %s)."
+                     % (dataset, pt["size"], pt["size"], speed, verdict(speed >= 3), accuracy, ad["rmse"], pt["rmse"], verdict(accuracy >= 10)))
+        ratio = q4["median_frame_s"] / pt["median_frame_s"]
+        lines.append("- %s: quadrature order 4 takes %.2fx the time per frame of vtkProjectedTetrahedraMapper "
+                     "(target <= 1: %s)." % (dataset, ratio, verdict(ratio <= 1.0)))
+    per_cell = [r for r in rows if r["series"] == "accuracy" and r["method"] == "hex-quadrature-4"]
+    for r in per_cell:
+        t5 = find(rows, r["dataset"], "tet5")
+        lines.append("- %s: %.1f bytes per hexahedron uploaded (target <= 80: %s); the 5-tetrahedra path: %.1f."
+                     % (r["dataset"], r["bytes_per_cell"], verdict(r["bytes_per_cell"] <= 80),
+                        t5["bytes_per_cell"] if t5 else float("nan")))
+    cells = sorted([r for r in rows if r["series"] == "scaling-cells" and r["method"] == "hex-adaptive"],
+                   key=lambda r: r["cells"])
+    if len(cells) >= 3:
+        big = cells[-1]
+        lines.append("- %d cells rendered at %dx%d: %s (%d render errors, %.0f MiB GPU data, %.0f MiB process)."
+                     % (big["cells"], big["size"], big["size"], verdict(big["errors"] == 0 and big["lost_rays"] == 0),
+                        big["errors"], big["bytes_total"] / 2 ** 20, big["rss_mib"]))
+        # Time against the work (cell segments integrated), above the fixed per-frame cost:
+        # the slope of log(time) against log(segments) over the larger meshes.
+        tail = cells[1:]
+        xs = [math.log(r["cell_segments"]) for r in tail]
+        ys = [math.log(r["median_frame_s"]) for r in tail]
+        slope = np.polyfit(xs, ys, 1)[0]
+        lines.append("- time per frame against cell segments crossed (%d to %d cells): log-log slope %.2f "
+                     "(target <= 1, linear; allowed 1.1 for noise: %s)."
+                     % (tail[0]["cells"], tail[-1]["cells"], slope, verdict(slope <= 1.1)))
+    if tables:
+        lines.append("- 3D pre-integration table, %d entries: full build %.2f s (target < 1 s: %s), after a "
+                     "transfer-function edit %.2f s (%d entries recomputed); psi table %dx%d: %.2f s."
+                     % (tables["table3d_entries"], tables["table3d_full_s"], verdict(tables["table3d_full_s"] < 1.0),
+                        tables["table3d_edit_s"], tables["table3d_edit_entries"], tables["psi_size"],
+                        tables["psi_size"], tables["psi_build_s"]))
+    return lines
+
+
+def write_markdown(path, rows, tables, header, target_lines, plots):
+    out = [header, ""]
+    out.append("Errors: 8-bit RGB over black, all pixels and channels, first frame of the path, "
+               "against vtkHexahedralReferenceRenderer; /255. Times: wall clock of Render() + glFinish.")
+    out.append("")
+    if target_lines:
+        out += ["### Targets", ""] + target_lines + [""]
+    for series, title in (("accuracy", "Speed and accuracy"), ("scaling-cells", "Scaling with cells"),
+                          ("scaling-image", "Scaling with image size")):
+        subset = [r for r in rows if r["series"] == series]
+        if not subset:
+            continue
+        out += ["### " + title, ""]
+        cols = ["dataset", "cells", "method", "size", "prep_s", "first_frame_s", "median_frame_s", "max_frame_s",
+                "bytes_per_cell", "rmse", "max_error", "psnr"]
+        if series != "accuracy":
+            cols = ["dataset", "cells", "method", "size", "first_frame_s", "median_frame_s", "cell_segments",
+                    "bytes_total", "rss_mib", "errors"]
+        out.append("| " + " | ".join(cols) + " |")
+        out.append("|" + "---|" * len(cols))
+        for r in subset:
+            out.append("| " + " | ".join(fmt(r.get(c, "")) for c in cols) + " |")
+        out.append("")
+    if tables:
+        out += ["### Tables", "", "| " + " | ".join(tables) + " |", "|" + "---|" * len(tables),
+                "| " + " | ".join(fmt(v) for v in tables.values()) + " |", ""]
+    for p in plots:
+        out.append("![%s](%s)" % (os.path.basename(p), os.path.basename(p)))
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
+def git_commit():
+    try:
+        commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        return commit + ("+changes" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+# ----------------------------------------------------------------------------
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--quick", action="store_true", help="a few minutes: two datasets, 256x256, short series")
+    mode.add_argument("--smoke", action="store_true", help="seconds: the built-in mesh, a few methods (ctest)")
+    parser.add_argument("--output", help="output folder (default bench/, bench/quick, bench/smoke)")
+    parser.add_argument("--data", default=os.environ.get("HEXVOLUME_DATA_DIR", os.path.join(REPO, "..", "shared", "data")))
+    parser.add_argument("--size", type=int, help="image size for the accuracy series (default 512; quick 256)")
+    parser.add_argument("--methods", help="comma-separated subset of method names")
+    parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
+    args = parser.parse_args()
+
+    if args.smoke:
+        names, size, frames = ["builtin"], 64, 2
+        cell_series, image_series, regular_sizes, gpu_size = [6], [], [32], 32
+        keep = {"hex-quadrature-4", "hex-adaptive", "tet5", "regular-preint-32", "vtk-projected-tetrahedra"}
+    elif args.quick:
+        names, size, frames = ["builtin", "disk_out_ref"], 256, 4
+        cell_series, image_series, regular_sizes, gpu_size = [6, 14, 29], [128, 256], [64, 128], 128
+        keep = None
+    else:
+        names, size, frames = ["builtin", "bluntfin", "disk_out_ref", "office"], 512, 8
+        cell_series, image_series, regular_sizes, gpu_size = [6, 14, 29, 63], [128, 256, 512, 1024], [64, 128], 128
+        keep = None
+    size = args.size or size
+    args.output = args.output or os.path.join(REPO, "bench", "smoke" if args.smoke else "quick" if args.quick else "")
+    if args.datasets:
+        names = args.datasets.split(",")
+    all_methods = methods(regular_sizes, gpu_size)
+    if args.methods:
+        keep = set(args.methods.split(","))
+        unknown = keep - {m[0] for m in all_methods}
+        if unknown:
+            sys.exit("hexvolume_bench: unknown methods: " + ", ".join(sorted(unknown)))
+    chosen = [m for m in all_methods if keep is None or m[0] in keep]
+    os.makedirs(args.output, exist_ok=True)
+
+    stage = Stage(size)
+    rows = []
+    tables = None
+    started = time.perf_counter()
+    for name, grid, array in datasets(args.data, names):
+        prop = volume_property(grid, array)
+        camera = stage.renderer.GetActiveCamera()
+        aim_camera(camera, grid.GetBounds())
+        reference, reference_time = reference_image(grid, array, prop, camera, size, 1e-5)
+        print("%s: %d cells, reference %dx%d in %.2f s" % (name, grid.GetNumberOfCells(), size, size, reference_time),
+              flush=True)
+        if tables is None:
+            tables = table_timings(grid, array, prop)
+        for method, family, make in chosen:
+            row = measure(stage, grid, array, prop, make, frames, reference)
+            row.update({"series": "accuracy", "dataset": name, "cells": grid.GetNumberOfCells(), "method": method,
+                        "family": family, "size": size})
+            rows.append(row)
+            print("  %-26s first %7.3f s  median %7.3f s  RMSE %6.2f /255  max %5.0f" % (
+                method, row["first_frame_s"], row["median_frame_s"], row["rmse"], row["max_error"]), flush=True)
+
+    scaling_methods = [m for m in all_methods if m[0] in ("hex-adaptive", "hex-quadrature-4", "vtk-projected-tetrahedra")
+                       and (keep is None or m[0] in keep)]
+    scaling_size = 512 if not (args.quick or args.smoke) else size
+    stage.resize(scaling_size)
+    for r in cell_series:
+        grid = test_mesh((r, 4 * r, r))
+        prop = volume_property(test_mesh(), "Scalar")  # one optical model for the whole series
+        for method, family, make in scaling_methods:
+            if family == "VTK" and grid.GetNumberOfCells() > 200000:
+                continue  # vtkProjectedTetrahedraMapper's sort of 5 million tetrahedra per frame: not measured
+            row = measure(stage, grid, "Scalar", prop, make, max(frames // 2, 2))
+            row.update({"series": "scaling-cells", "dataset": "builtin", "cells": grid.GetNumberOfCells(),
+                        "method": method, "family": family, "size": scaling_size})
+            rows.append(row)
+            print("  scaling %-20s %8d cells  median %7.3f s" % (method, row["cells"], row["median_frame_s"]), flush=True)
+    if image_series:
+        grid = test_mesh((14, 56, 14))
+        prop = volume_property(test_mesh(), "Scalar")
+        for s in image_series:
+            stage.resize(s)
+            for method, family, make in scaling_methods:
+                row = measure(stage, grid, "Scalar", prop, make, max(frames // 2, 2))
+                row.update({"series": "scaling-image", "dataset": "builtin", "cells": grid.GetNumberOfCells(),
+                            "method": method, "family": family, "size": s})
+                rows.append(row)
+                print("  image %-22s %5d px  median %7.3f s" % (method, s, row["median_frame_s"]), flush=True)
+
+    command = "scripts/bench " + " ".join(sys.argv[1:])
+    header = ("Benchmark: `%s` at commit %s, %s, OpenGL renderer: %s, %d CPU cores, %.0f s."
+              % (command.strip(), git_commit(), time.strftime("%Y-%m-%d"), stage.renderer_string(),
+                 os.cpu_count() or 0, time.perf_counter() - started))
+    write_csv(os.path.join(args.output, "results.csv"), rows)
+    plots = plot(args.output, rows)
+    target_lines = targets(rows, tables)
+    write_markdown(os.path.join(args.output, "results.md"), rows, tables, header, target_lines, plots)
+    print(header)
+    for line in target_lines:
+        print(line)
+    print("wrote %s" % os.path.join(args.output, "results.md"))
+    failures = sum(r["errors"] for r in rows) + sum(r.get("lost_rays", 0) or 0 for r in rows)
+    if args.smoke:
+        # The smoke test's bound: the hexahedral methods match the reference.
+        for r in rows:
+            if r["method"].startswith("hex-") and r.get("rmse", 0) > 2.0:
+                print("FAIL: %s RMSE %.2f /255 > 2" % (r["method"], r["rmse"]))
+                failures += 1
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
