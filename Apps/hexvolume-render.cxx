@@ -8,9 +8,8 @@
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
-#include "vtkHexahedraToTetrahedra.h"
+#include "vtkHexVolumeMapper.h"
 #include "vtkHexahedralMeshReader.h"
-#include "vtkHexahedralRayCastMapper.h"
 #include "vtkHexahedralReferenceRenderer.h"
 #include "vtkHexahedralTestMeshSource.h"
 #include "vtkImageData.h"
@@ -22,12 +21,9 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkPremultipliedOverBackground.h"
-#include "vtkRegularGridRayCastMapper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
-#include "vtkResampleToImage.h"
 #include "vtkSmartPointer.h"
-#include "vtkTetrahedralRayCastMapper.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
@@ -173,7 +169,7 @@ struct Options
   std::string Array;
   std::string Method = "quadrature";
   int Order = 4;
-  int Resample[3] = { 64, 64, 64 };
+  int Resample[3] = { 128, 128, 128 };
   double Step = 0.0; // 0: the regular methods' default
   int Width = 256;
   int Height = 256;
@@ -222,7 +218,7 @@ void PrintHelp()
   }
   std::cout
     << "  --order N           Gauss-Legendre order of the quadrature method, 1..16 (default 4)\n"
-       "  --resample NxNxN    grid of the regular methods, in points (default 64x64x64)\n"
+       "  --resample NxNxN    grid of the regular methods, in points (default 128x128x128)\n"
        "  --step H            ray step of the regular methods, world units (default: half the\n"
        "                      smallest grid spacing for regular-post, the spacing for regular-preint)\n"
        "  --size WxH          image size in pixels (default 256x256)\n"
@@ -697,57 +693,12 @@ RenderResult RenderReference(vtkUnstructuredGrid* grid, vtkDataArray* array, int
 RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int association,
   vtkVolumeProperty* property, vtkCamera* camera, const Options& o, OneLineOutputWindow* messages)
 {
-  vtkSmartPointer<vtkAbstractVolumeMapper> mapper;
-  vtkNew<vtkHexahedralRayCastMapper> hexahedral;
-  vtkNew<vtkTetrahedralRayCastMapper> tetrahedral;
-  vtkNew<vtkRegularGridRayCastMapper> regular;
-  if (o.Method == "regular-post" || o.Method == "regular-preint")
-  {
-    // vtkResampleToImage probes point and cell arrays alike into point data.
-    vtkNew<vtkResampleToImage> resample;
-    resample->SetInputDataObject(grid);
-    resample->SetSamplingDimensions(o.Resample[0], o.Resample[1], o.Resample[2]);
-    resample->Update();
-    vtkImageData* image = resample->GetOutput();
-    regular->SetInputData(image);
-    const double* spacing = image->GetSpacing();
-    const double h = std::min(spacing[0], std::min(spacing[1], spacing[2]));
-    if (o.Method == "regular-preint")
-    {
-      regular->SetClassificationToPreIntegrated();
-      regular->SetSampleDistance(o.Step > 0 ? o.Step : h);
-    }
-    else
-    {
-      regular->SetClassificationToPost();
-      regular->SetSampleDistance(o.Step > 0 ? o.Step : 0.5 * h);
-    }
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    mapper = regular.Get();
-  }
-  else if (o.Method == "tet5" || o.Method == "tet6")
-  {
-    vtkNew<vtkHexahedraToTetrahedra> split;
-    split->SetInputData(grid);
-    split->SetSplitMode(o.Method == "tet5" ? vtkHexahedraToTetrahedra::FIVE : vtkHexahedraToTetrahedra::SIX);
-    split->Update();
-    tetrahedral->SetInputData(split->GetOutput());
-    mapper = tetrahedral.Get();
-  }
-  else
-  {
-    hexahedral->SetInputData(grid);
-    if (o.Method == "adaptive")
-    {
-      hexahedral->SetIntegrationMethodToAdaptiveLinear();
-    }
-    else
-    {
-      hexahedral->SetIntegrationMethodToQuadrature();
-      hexahedral->SetQuadratureOrder(o.Order);
-    }
-    mapper = hexahedral.Get();
-  }
+  vtkNew<vtkHexVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  mapper->SetMethod(vtkHexVolumeMapper::GetMethodFromName(o.Method.c_str()));
+  mapper->SetQuadratureOrder(o.Order);
+  mapper->SetSampleDimensions(o.Resample);
+  mapper->SetSampleDistance(o.Step);
   if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
   {
     mapper->SetScalarModeToUseCellFieldData();
@@ -794,21 +745,8 @@ RenderResult RenderMapper(vtkUnstructuredGrid* grid, vtkDataArray* array, int as
   grab->Update();
   result.Frame = vtkSmartPointer<vtkImageData>::New();
   result.Frame->DeepCopy(grab->GetOutput());
-  if (mapper == regular.Get())
-  {
-    result.BytesPerCell = static_cast<double>(regular->GetUploadedBytes()) /
-      static_cast<double>(std::max<vtkIdType>(grid->GetNumberOfCells(), 1));
-  }
-  else if (mapper == tetrahedral.Get())
-  {
-    result.LostRays = tetrahedral->GetLastNumberOfLostRays();
-    result.BytesPerCell = tetrahedral->GetUploadedBytesPerOriginalCell();
-  }
-  else
-  {
-    result.LostRays = hexahedral->GetLastNumberOfLostRays();
-    result.BytesPerCell = hexahedral->GetUploadedBytesPerCell();
-  }
+  result.LostRays = mapper->GetLastNumberOfLostRays();
+  result.BytesPerCell = mapper->GetUploadedBytesPerCell();
   return result;
 }
 

@@ -55,4 +55,38 @@
       </Hints>
     </SourceProxy>
   </ProxyGroup>
+  <ProxyGroup name="filters">
+    <SourceProxy name="HexahedraToTetrahedra" class="vtkHexahedraToTetrahedra" label="Hexahedra To Tetrahedra">
+      <Documentation
+        short_help="Split every hexahedron into 5 or 6 tetrahedra (HexVolume's comparison path)."
+        long_help="Conforming split of an unstructured hexahedral mesh into tetrahedra, as the tetrahedral volume renderers need it.">
+        Five: a central tetrahedron and four corners per hexahedron, with the alternation between
+        neighbours solved so that shared faces get the same diagonal (cells where no alternation
+        exists get the six-way split). Six: every face diagonal goes through the face's smallest
+        global point id, which is conforming by construction. Self-intersecting (twisted) cells are
+        tetrahedralised by TetGen. Point data is passed through; cell data is copied to each
+        tetrahedron, and the cell array OriginalCellId names the hexahedron it came from.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkUnstructuredGrid"/>
+        </DataTypeDomain>
+        <Documentation>An unstructured grid of hexahedra (tetrahedra pass through; other cells are skipped with a warning).</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="SplitMode" command="SetSplitMode" number_of_elements="1" default_values="6">
+        <EnumerationDomain name="enum">
+          <Entry value="5" text="5 Tetrahedra"/>
+          <Entry value="6" text="6 Tetrahedra"/>
+        </EnumerationDomain>
+        <Documentation>Tetrahedra per hexahedron.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="HexVolume"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
 </ServerManagerConfiguration>

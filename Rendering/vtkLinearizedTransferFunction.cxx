@@ -27,7 +27,10 @@ struct PropertySampler
     Sample v{ 0.0, 0.0, 0.0, 0.0 };
     if (this->Color)
     {
-      this->Color->GetColor(s, v.data());
+      // The continuous function, as VTK's volume mappers read it (GetTable): a
+      // discretized map (ParaView's default vtkDiscretizableColorTransferFunction)
+      // overrides GetColor with its surface colouring's lookup table.
+      this->Color->vtkColorTransferFunction::GetColor(s, v.data());
     }
     else if (this->Gray)
     {

@@ -60,6 +60,7 @@ public:
   vtkDataArray* Array = nullptr;
   vtkMTimeType ArrayTime = 0;
   vtkMTimeType MaskTime = 0;
+  int Component = -1;
   double ScalarRange[2] = { 0, 1 };
   vtkVolumeProperty* Property = nullptr;
   vtkMTimeType PropertyTime = 0;
@@ -160,14 +161,33 @@ void vtkRegularGridRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkDataArray* mask = image->GetPointData()->GetArray("vtkValidPointMask");
   const vtkMTimeType maskTime = mask ? mask->GetMTime() : 0;
   if (!impl.ScalarsValid || impl.Image != image || impl.Array != array || impl.ArrayTime != array->GetMTime() ||
-    impl.MaskTime != maskTime)
+    impl.MaskTime != maskTime || impl.Component != this->ScalarComponent)
   {
+    const int components = array->GetNumberOfComponents();
+    if (this->ScalarComponent >= components)
+    {
+      vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " of an array with " << components
+                                       << " components.");
+      return;
+    }
     const vtkIdType n = array->GetNumberOfTuples();
     std::vector<float> scalars(static_cast<size_t>(n));
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (vtkIdType i = 0; i < n; ++i)
     {
-      double v = array->GetComponent(i, 0);
+      double v = 0.0;
+      if (components == 1 || this->ScalarComponent >= 0)
+      {
+        v = array->GetComponent(i, std::max(this->ScalarComponent, 0));
+      }
+      else
+      {
+        for (int c = 0; c < components; ++c)
+        {
+          v += array->GetComponent(i, c) * array->GetComponent(i, c);
+        }
+        v = std::sqrt(v);
+      }
       if (mask && mask->GetComponent(i, 0) == 0)
       {
         v = std::numeric_limits<double>::quiet_NaN();
@@ -186,6 +206,7 @@ void vtkRegularGridRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     impl.Array = array;
     impl.ArrayTime = array->GetMTime();
     impl.MaskTime = maskTime;
+    impl.Component = this->ScalarComponent;
     impl.ScalarsValid = true;
     impl.TableUploadTime = 0; // the table's scalar range follows the data
     ++this->ScalarUploadCount;
@@ -284,4 +305,5 @@ void vtkRegularGridRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
   os << indent << "UseDepthBuffer: " << this->UseDepthBuffer << "\n";
+  os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
 }

@@ -19,7 +19,8 @@
  *   changes, not when the camera moves.
  *
  * The transfer function is the one every HexVolume method uses. Point scalars only
- * (selected as usual); the grid's direction matrix is taken as the identity.
+ * (selected as usual; ScalarComponent picks a component of a vector array, or its
+ * magnitude); the grid's direction matrix is taken as the identity.
  */
 #ifndef vtkRegularGridRayCastMapper_h
 #define vtkRegularGridRayCastMapper_h
@@ -72,6 +73,12 @@ public:
   vtkBooleanMacro(UseDepthBuffer, bool);
   ///@}
 
+  ///@{
+  /// Component of a multi-component array; -1 (default) takes the magnitude.
+  vtkSetClampMacro(ScalarComponent, int, -1, 1023);
+  vtkGetMacro(ScalarComponent, int);
+  ///@}
+
   /// The 3D pre-integration table (resolution settings; built on demand).
   vtkPreIntegrationTable3D* GetPreIntegrationTable();
 
@@ -98,6 +105,7 @@ protected:
   double SampleDistance = 0.0;
   double EarlyRayTerminationOpacity = 0.999;
   bool UseDepthBuffer = true;
+  int ScalarComponent = -1;
   int ScalarUploadCount = 0;
   int TransferFunctionUploadCount = 0;
   int TableBuildCount = 0;

@@ -15,6 +15,7 @@ set(_hv_rendering_classes
   vtkHexahedralRayCastMapper
   vtkHexahedralReferenceRenderer
   vtkHexVolumeImageComparison
+  vtkHexVolumeMapper
   vtkLinearizedTransferFunction
   vtkPartialPreIntegrationTable
   vtkPreIntegrationTable3D

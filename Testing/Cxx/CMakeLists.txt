@@ -15,6 +15,7 @@ set(hexvolume_cxx_tests
   TestHexahedralRayCastMapperWatertight.cxx
   TestHexahedralRayCastMapperWindows.cxx
   TestHexahedralTestMeshSource.cxx
+  TestHexVolumeMapper.cxx
   TestImageComparison.cxx
   TestLinearizedTransferFunction.cxx
   TestPartialPreIntegration.cxx
@@ -31,7 +32,8 @@ set(hexvolume_cxx_tests
 # Tests that open a render window (need an X server: scripts/test runs ctest under Xvfb).
 set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
-  TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper)
+  TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper
+  TestHexVolumeMapper)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)

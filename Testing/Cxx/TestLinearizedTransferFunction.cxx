@@ -1,7 +1,9 @@
 // The linearised transfer function against VTK's own evaluation: colour spaces,
-// midpoint and sharpness, zero, one and coincident nodes, clamping, and the rule
-// that it is marked modified only when its table changes.
+// midpoint and sharpness, zero, one and coincident nodes, clamping, ParaView's
+// discretized maps (read as the continuous function, as VTK's volume mappers do), and
+// the rule that it is marked modified only when its table changes.
 #include "HexVolumeTestUtilities.h"
+#include "vtkDiscretizableColorTransferFunction.h"
 #include "vtkLinearizedTransferFunction.h"
 
 #include <cmath>
@@ -30,7 +32,8 @@ double Deviation(vtkLinearizedTransferFunction* tf, vtkVolumeProperty* p, double
     }
     double rgb[3], tau, vtkRgb[3];
     tf->Evaluate(s, rgb, &tau);
-    p->GetRGBTransferFunction()->GetColor(s, vtkRgb);
+    // The continuous function (a discretized map's GetColor is its surface lookup table).
+    p->GetRGBTransferFunction()->vtkColorTransferFunction::GetColor(s, vtkRgb);
     const double alpha = p->GetScalarOpacity()->GetValue(s);
     for (int c = 0; c < 3; ++c)
     {
@@ -159,6 +162,28 @@ int TestLinearizedTransferFunction(int, char*[])
     HV_CHECK(outside == 0.0, "clamping off: " << outside << " beyond the range");
     const double d = Deviation(tf, p, -0.5, 1.5, 20000, { 0.0, 0.4, 1.0 });
     HV_CHECK(d < 1e-9, "step deviation " << d);
+  }
+
+  // ParaView's default map: a vtkDiscretizableColorTransferFunction with Discretize on
+  // (256 steps for surfaces). Volume mappers read the continuous function: so do we,
+  // with the given nodes only.
+  {
+    vtkNew<vtkVolumeProperty> p;
+    vtkNew<vtkDiscretizableColorTransferFunction> c;
+    c->AddRGBPoint(0.0, 1, 0, 0);
+    c->AddRGBPoint(1.0, 0, 0, 1);
+    c->DiscretizeOn();
+    c->SetNumberOfValues(4);
+    c->Build();
+    vtkNew<vtkPiecewiseFunction> o;
+    o->AddPoint(0.0, 0.0);
+    o->AddPoint(1.0, 1.0);
+    p->SetColor(c);
+    p->SetScalarOpacity(o);
+    HV_CHECK(tf->Build(p), "build of a discretized map");
+    const double d = Deviation(tf, p, 0.0, 1.0, 2000);
+    HV_CHECK(d < 1e-9, "discretized map: deviation " << d << " from the continuous function");
+    HV_CHECK(tf->GetNumberOfNodes() == 2, "discretized map gives " << tf->GetNumberOfNodes() << " nodes, expected 2");
   }
   return EXIT_SUCCESS;
 }

@@ -8,3 +8,26 @@ foreach (test IN ITEMS TestPluginLoad)
     ENVIRONMENT "PV_PLUGIN_PATH=;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR}"
     LABELS "HexVolume;paraview" TIMEOUT 600)
 endforeach ()
+
+# The GUI loads the plugin too (headless under Xvfb, ParaView's --test-script).
+add_test(NAME "HexVolume::ParaView::TestPluginLoadGUI"
+  COMMAND "${CMAKE_COMMAND}"
+    "-DPARAVIEW=$<TARGET_FILE:ParaView::paraview>"
+    "-DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/TestPluginLoadGUI.py"
+    "-DPLUGIN=${_hv_plugin}"
+    "-DRESULT=${HEXVOLUME_TEST_OUTPUT_DIR}/TestPluginLoadGUI.txt"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/TestPluginLoadGUI.cmake")
+set_tests_properties("HexVolume::ParaView::TestPluginLoadGUI" PROPERTIES
+  LABELS "HexVolume;paraview;window" TIMEOUT 600)
+
+# The representation in pvbatch (every method, baseline, camera loop, two MPI ranks)
+# against the VTK-only pipeline, whose Python package comes from the sibling VTK tree
+# that scripts/lib.sh builds next to this one.
+set(HEXVOLUME_VTK_TREE "${CMAKE_BINARY_DIR}/../vtk" CACHE PATH "The VTK-only build tree (for its Python package)")
+add_test(NAME "HexVolume::ParaView::TestHexahedralVolumeRepresentation"
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestHexahedralVolumeRepresentation.py"
+    "$<TARGET_FILE:ParaView::pvbatch>" "${_hv_plugin}"
+    "${HEXVOLUME_BASELINE_DIR}/TestHexahedralVolumeRepresentation.png")
+set_tests_properties("HexVolume::ParaView::TestHexahedralVolumeRepresentation" PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${HEXVOLUME_VTK_TREE}/lib/python3.11/site-packages;LD_LIBRARY_PATH=${HEXVOLUME_VTK_TREE}/lib;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR};HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR}"
+  LABELS "HexVolume;paraview;window" TIMEOUT 900)

@@ -1,0 +1,80 @@
+/**
+ * @class   vtkHexahedralVolumeRepresentation
+ * @brief   ParaView's "Hexahedral Volume" representation: vtkHexVolumeMapper on the hexahedra.
+ *
+ * ParaView's unstructured volume representation tetrahedralises its input before any
+ * mapper sees it. This one hands the cells to vtkHexVolumeMapper intact: composite
+ * inputs are merged, structured grids become hexahedra, ghost cells are dropped; the
+ * rest is the unstructured volume representation's set-up (delivery, LOD surface,
+ * ordered compositing with redistribution for pvserver/pvbatch under MPI), so the
+ * usual colour map and opacity editors, ScalarOpacityUnitDistance and the colouring
+ * array apply. Only the mapper differs: SetActiveVolumeMapper() keeps HexVolume's.
+ *
+ * The method and its settings are forwarded to vtkHexVolumeMapper; colouring by a
+ * vector's component or magnitude (the colour map's vector mode) picks the mapper's
+ * ScalarComponent.
+ */
+#ifndef vtkHexahedralVolumeRepresentation_h
+#define vtkHexahedralVolumeRepresentation_h
+
+#include "HexVolumeParaViewModule.h" // For export macro
+#include "vtkNew.h"                  // For the mapper
+#include "vtkSmartPointer.h"         // For the grid
+#include "vtkUnstructuredGridVolumeRepresentation.h"
+
+class vtkHexVolumeMapper;
+class vtkUnstructuredGrid;
+
+class HEXVOLUMEPARAVIEW_EXPORT vtkHexahedralVolumeRepresentation
+  : public vtkUnstructuredGridVolumeRepresentation
+{
+public:
+  static vtkHexahedralVolumeRepresentation* New();
+  vtkTypeMacro(vtkHexahedralVolumeRepresentation, vtkUnstructuredGridVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The representation always renders with its vtkHexVolumeMapper; other names are ignored.
+  void SetActiveVolumeMapper(const char*) override;
+
+  ///@{
+  /// Forwarded to vtkHexVolumeMapper.
+  void SetMethod(int method);
+  void SetQuadratureOrder(int order);
+  void SetHexVolumeSampleDimensions(int x, int y, int z);
+  void SetHexVolumeSampleDistance(double distance);
+  void SetEarlyRayTerminationOpacity(double opacity);
+  ///@}
+
+  /// The mapper (its counters say what was uploaded and when).
+  vtkHexVolumeMapper* GetHexVolumeMapper();
+
+  ///@{
+  /// For information properties (scripts and tests, in any session type): the active
+  /// method's upload counts (geometry, scalars, transfer function), the cells this
+  /// process renders, and the rays its last frame lost.
+  int* GetHexVolumeUploadCounts() VTK_SIZEHINT(3);
+  int GetHexVolumeRenderedCells();
+  int GetHexVolumeLostRays();
+  ///@}
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+protected:
+  vtkHexahedralVolumeRepresentation();
+  ~vtkHexahedralVolumeRepresentation() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  void UpdateMapperParameters() override;
+
+  vtkNew<vtkHexVolumeMapper> HexVolumeMapper;
+  vtkSmartPointer<vtkUnstructuredGrid> Grid;
+  int UploadCounts[3] = { 0, 0, 0 };
+
+private:
+  vtkHexahedralVolumeRepresentation(const vtkHexahedralVolumeRepresentation&) = delete;
+  void operator=(const vtkHexahedralVolumeRepresentation&) = delete;
+};
+
+#endif

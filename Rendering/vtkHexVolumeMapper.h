@@ -1,0 +1,139 @@
+/**
+ * @class   vtkHexVolumeMapper
+ * @brief   One volume mapper for an unstructured hexahedral mesh, with every HexVolume method.
+ *
+ * What an application (or ParaView's representation) puts on a vtkVolume when its
+ * users choose the speed/accuracy trade at run time:
+ *
+ * - QUADRATURE, ADAPTIVE_LINEAR: vtkHexahedralRayCastMapper on the hexahedra
+ *   (Gauss-Legendre of QuadratureOrder, or partial pre-integration);
+ * - TETRAHEDRA_5, TETRAHEDRA_6: vtkHexahedraToTetrahedra, then vtkTetrahedralRayCastMapper;
+ * - REGULAR_POST, REGULAR_PREINTEGRATED: vtkResampleToImage at SampleDimensions (points
+ *   outside the mesh masked), then vtkRegularGridRayCastMapper with SampleDistance.
+ *
+ * Switching methods keeps what each one has uploaded; the split and the resampling run
+ * again only when the input (or their settings) change. Scalars are selected on this
+ * mapper as on any VTK volume mapper (point or cell data, by name or id); the
+ * resampled grid carries the same array as point data.
+ */
+#ifndef vtkHexVolumeMapper_h
+#define vtkHexVolumeMapper_h
+
+#include "HexVolumeModule.h" // For export macro
+#include "vtkUnstructuredGridVolumeMapper.h"
+
+#include <memory> // For the internals
+
+class vtkAbstractVolumeMapper;
+class vtkHexahedralRayCastMapper;
+class vtkRegularGridRayCastMapper;
+class vtkTetrahedralRayCastMapper;
+
+class HEXVOLUME_EXPORT vtkHexVolumeMapper : public vtkUnstructuredGridVolumeMapper
+{
+public:
+  static vtkHexVolumeMapper* New();
+  vtkTypeMacro(vtkHexVolumeMapper, vtkUnstructuredGridVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum Methods
+  {
+    QUADRATURE = 0,
+    ADAPTIVE_LINEAR,
+    TETRAHEDRA_5,
+    TETRAHEDRA_6,
+    REGULAR_POST,
+    REGULAR_PREINTEGRATED
+  };
+
+  ///@{
+  /// The rendering method (default QUADRATURE).
+  vtkSetClampMacro(Method, int, QUADRATURE, REGULAR_PREINTEGRATED);
+  vtkGetMacro(Method, int);
+  void SetMethodToQuadrature() { this->SetMethod(QUADRATURE); }
+  void SetMethodToAdaptiveLinear() { this->SetMethod(ADAPTIVE_LINEAR); }
+  void SetMethodToTetrahedra5() { this->SetMethod(TETRAHEDRA_5); }
+  void SetMethodToTetrahedra6() { this->SetMethod(TETRAHEDRA_6); }
+  void SetMethodToRegularPost() { this->SetMethod(REGULAR_POST); }
+  void SetMethodToRegularPreIntegrated() { this->SetMethod(REGULAR_PREINTEGRATED); }
+  /// "quadrature", "adaptive", "tet5", "tet6", "regular-post", "regular-preint".
+  static const char* GetMethodName(int method);
+  /// The method of a name above; -1 if there is none.
+  static int GetMethodFromName(const char* name);
+  ///@}
+
+  ///@{
+  /// Gauss-Legendre points per piece for QUADRATURE, 1..16 (default 4).
+  vtkSetClampMacro(QuadratureOrder, int, 1, 16);
+  vtkGetMacro(QuadratureOrder, int);
+  ///@}
+
+  ///@{
+  /// Points of the resampled grid for the REGULAR methods (default 128 x 128 x 128).
+  vtkSetVector3Macro(SampleDimensions, int);
+  vtkGetVector3Macro(SampleDimensions, int);
+  ///@}
+
+  ///@{
+  /// Ray step of the REGULAR methods, world units; 0 (default): half the smallest grid
+  /// spacing for REGULAR_POST, the spacing for REGULAR_PREINTEGRATED.
+  vtkSetClampMacro(SampleDistance, double, 0.0, 1e300);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /// Rays stop once their opacity reaches this value (default 0.999).
+  vtkSetClampMacro(EarlyRayTerminationOpacity, double, 0.5, 1.0);
+  vtkGetMacro(EarlyRayTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /// Component of a multi-component array; -1 (default) takes the magnitude.
+  vtkSetClampMacro(ScalarComponent, int, -1, 1023);
+  vtkGetMacro(ScalarComponent, int);
+  ///@}
+
+  ///@{
+  /// The mappers behind the methods (their counters say what was uploaded and when).
+  vtkHexahedralRayCastMapper* GetHexahedralMapper();
+  vtkTetrahedralRayCastMapper* GetTetrahedralMapper();
+  vtkRegularGridRayCastMapper* GetRegularGridMapper();
+  /// The one the current Method renders with.
+  vtkAbstractVolumeMapper* GetActiveMapper();
+  ///@}
+
+  ///@{
+  /// Of the last frame: rays that lost their way (hexahedral and tetrahedral methods),
+  /// GPU bytes of the active method's data per input cell, and the time Render() took.
+  vtkIdType GetLastNumberOfLostRays();
+  double GetUploadedBytesPerCell();
+  /// How often the active method uploaded geometry, scalars and its transfer-function
+  /// table (the regular methods' geometry is the grid's scalars: 0 here).
+  void GetUploadCounts(int counts[3]);
+  vtkGetMacro(LastRenderTime, double);
+  ///@}
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkHexVolumeMapper();
+  ~vtkHexVolumeMapper() override;
+
+  int Method = QUADRATURE;
+  int QuadratureOrder = 4;
+  int SampleDimensions[3] = { 128, 128, 128 };
+  double SampleDistance = 0.0;
+  double EarlyRayTerminationOpacity = 0.999;
+  int ScalarComponent = -1;
+  double LastRenderTime = 0.0;
+
+  class Internals;
+  std::unique_ptr<Internals> Impl;
+
+private:
+  vtkHexVolumeMapper(const vtkHexVolumeMapper&) = delete;
+  void operator=(const vtkHexVolumeMapper&) = delete;
+};
+
+#endif

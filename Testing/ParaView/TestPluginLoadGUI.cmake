@@ -1,0 +1,17 @@
+# ctest wrapper: run the ParaView GUI with TestPluginLoadGUI.py and check its result file.
+# -D PARAVIEW=... -D SCRIPT=... -D PLUGIN=... -D RESULT=...
+file(REMOVE "${RESULT}")
+set(ENV{HEXVOLUME_PLUGIN} "${PLUGIN}")
+set(ENV{HEXVOLUME_GUI_RESULT} "${RESULT}")
+set(ENV{PV_PLUGIN_PATH} "")
+execute_process(
+  COMMAND "${PARAVIEW}" --dr "--script=${SCRIPT}"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
+if (NOT EXISTS "${RESULT}")
+  message(FATAL_ERROR "paraview (exit ${rc}) wrote no result:\n${out}\n${err}")
+endif ()
+file(READ "${RESULT}" text)
+message(STATUS "${text}")
+if (NOT text MATCHES "\nOK\n")
+  message(FATAL_ERROR "GUI plugin load failed:\n${text}\n${err}")
+endif ()
