@@ -42,11 +42,17 @@ bool SegmentCubic(uint cell, Cell c, vec3 p0, vec3 p1, out vec4 cubic)
 // forward, entering backward) keeps them from sending the ray back. The face the ray
 // came through counts only for its other hit: a curved face can be crossed twice.
 // If nothing qualifies, the nearest crossing in the right direction on the wrong side
-// of t0 (up to 1e3 CrossingTolerance) is taken, clamped to t0: a ray that only grazes
-// an edge of the cell leaves where it entered, give or take rounding. Returns the
-// face, or -1.
-int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, out vec3 best, out Face bestFace)
+// of t0 is taken, clamped to t0: a ray that only grazes an edge of the cell leaves
+// where it entered, give or take rounding. "Wrong side" means within 1e3
+// CrossingTolerance, and within 1% of the cell's own extent along the ray, so that in
+// tiny cells it cannot reach back to a face the ray crossed earlier. `strict` (a ray
+// stalled at an edge, see Traverse) counts only crossings beyond t0 + CrossingTolerance
+// and takes no fallback. Returns the face, or -1.
+int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, bool strict, out vec3 best,
+  out Face bestFace)
 {
+  float extent = (length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1])) / max(length(d), 1e-30);
+  float fallbackWindow = strict ? -1.0 : min(1e3 * CrossingTolerance, max(1e-2 * extent, 16.0 * CrossingTolerance));
   int bestIndex = -1;
   int fallbackIndex = -1;
   vec3 fallback = vec3(forward ? -1e30 : 1e30, 0.0, 0.0);
@@ -58,7 +64,7 @@ int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, 
     vec3 hits[2];
     int n = IntersectFace(o, d, face, hits[0], hits[1]);
     float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
-    float slack = f == entryFace ? -CrossingTolerance : CrossingTolerance;
+    float slack = (f == entryFace || strict) ? -CrossingTolerance : CrossingTolerance;
     for (int i = 0; i < n; ++i)
     {
       vec3 h = hits[i];
@@ -75,7 +81,7 @@ int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, 
         bestFace = face;
       }
       else if (f != entryFace && (forward ? h.x > fallback.x : h.x < fallback.x) &&
-        abs(h.x - t0) <= 1e3 * CrossingTolerance)
+        abs(h.x - t0) <= fallbackWindow)
       {
         fallback = h;
         fallbackIndex = f;
@@ -118,13 +124,25 @@ uint CellSegments = 0u; // cells this pixel's ray crossed, summed into Counters[
 float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, float worldLength,
   float tMax, inout PieceResult acc)
 {
+  // Steps that made no progress in t in a row: a ray through an edge shared by several
+  // cells can be handed round the edge at one t; after a few such steps only crossings
+  // beyond t0 count, which one cell round the edge (the one the ray enters) has.
+  int stalled = 0;
   for (int step = 0; step < MaxSteps; ++step)
   {
     ++CellSegments;
     Cell c = LoadCell(cell);
     vec3 exitHit;
     Face exitFace;
-    int face = NextCrossing(c, entryFace, o, d, t0, true, exitHit, exitFace);
+    int face = -1;
+    if (stalled > 4)
+    {
+      face = NextCrossing(c, entryFace, o, d, t0, true, true, exitHit, exitFace);
+    }
+    if (face < 0)
+    {
+      face = NextCrossing(c, entryFace, o, d, t0, true, false, exitHit, exitFace);
+    }
     if (face < 0)
     {
       // No way out. Right at a boundary entry this is an entry the exact test
@@ -167,6 +185,7 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
     entryFace = neighbor & 7;
     // The shared face in canonical order gives the same (u, v) from both sides.
     p0 = FaceParametric(CellFace(LoadCell(next), entryFace), exitHit.yz);
+    stalled = t1 <= t0 + CrossingTolerance ? stalled + 1 : 0;
     cell = next;
     t0 = t1;
   }
@@ -185,7 +204,7 @@ bool LocateOrigin(uint cell, int face, float t, vec3 o, vec3 d, out uint originC
     Cell c = LoadCell(cell);
     vec3 hit;
     Face previousFace;
-    int previous = NextCrossing(c, face, o, d, t, false, hit, previousFace);
+    int previous = NextCrossing(c, face, o, d, t, false, false, hit, previousFace);
     if (previous < 0)
     {
       return false;

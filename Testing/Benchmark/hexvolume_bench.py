@@ -461,14 +461,16 @@ def plot(out, rows):
         if not subset:
             continue
         fig, axes = plt.subplots(1, 2, figsize=(10.4, 4.2))
-        for method in sorted({r["method"] for r in subset}):
+        for index, method in enumerate(sorted({r["method"] for r in subset})):
+            colour = "C%d" % index  # one colour per method in both panels
             rs = sorted([r for r in subset if r["method"] == method], key=lambda r: r[key])
-            axes[0].plot([r[key] for r in rs], [r["median_frame_s"] for r in rs], "o-", label=method)
+            axes[0].plot([r[key] for r in rs], [r["median_frame_s"] for r in rs], "o-", color=colour, label=method)
             with_bytes = [r for r in rs if r.get("bytes_total", "") != ""]
             if with_bytes:
                 axes[1].plot([r[key] for r in with_bytes], [r["bytes_total"] / 2 ** 20 for r in with_bytes], "o-",
-                             label=method + " (GPU)")
-            axes[1].plot([r[key] for r in rs], [r["rss_mib"] for r in rs], ":", label=method + " (process RSS)")
+                             color=colour, label=method + " (GPU data)")
+            axes[1].plot([r[key] for r in rs], [r["rss_mib"] for r in rs], ":", color=colour,
+                         label=method + " (process RSS)")
         for ax, ylabel in zip(axes, ("median time per frame (s)", "memory (MiB)")):
             ax.set_xscale("log")
             ax.set_yscale("log")
