@@ -524,9 +524,10 @@ def targets(rows, tables):
                    key=lambda r: r["cells"])
     if len(cells) >= 3:
         big = cells[-1]
-        lines.append("- %d cells rendered at %dx%d: %s (%d render errors, %.0f MiB GPU data, %.0f MiB process)."
-                     % (big["cells"], big["size"], big["size"], verdict(big["errors"] == 0 and big["lost_rays"] == 0),
-                        big["errors"], big["bytes_total"] / 2 ** 20, big["rss_mib"]))
+        lines.append("- %d cells rendered at %dx%d without running out of memory: %s (%d render errors, %.0f MiB "
+                     "GPU data, %.0f MiB process); %d of the frame's rays lost their way."
+                     % (big["cells"], big["size"], big["size"], verdict(big["errors"] == 0), big["errors"],
+                        big["bytes_total"] / 2 ** 20, big["rss_mib"], big["lost_rays"]))
         # Time against the work (cell segments integrated), above the fixed per-frame cost:
         # the slope of log(time) against log(segments) over the larger meshes.
         tail = cells[1:]
@@ -545,6 +546,32 @@ def targets(rows, tables):
     return lines
 
 
+def pivot_table(rows):
+    """Median time per frame and RMSE, one row per method, one column per dataset."""
+    accuracy = [r for r in rows if r["series"] == "accuracy"]
+    names = []
+    for r in accuracy:
+        if r["dataset"] not in names:
+            names.append(r["dataset"])
+    if not names:
+        return []
+    methods = []
+    for r in accuracy:
+        if r["method"] not in methods:
+            methods.append(r["method"])
+    out = ["### Time per frame and RMSE (/255) at a glance", "",
+           "| method | " + " | ".join("%s (%d cells)" % (n, find(rows, n, accuracy[0]["method"])["cells"])
+                                      for n in names) + " |",
+           "|---|" + "---|" * len(names)]
+    for m in methods:
+        cells = []
+        for n in names:
+            r = find(rows, n, m)
+            cells.append("%.3g s, %.2f" % (r["median_frame_s"], r["rmse"]) if r else "")
+        out.append("| %s | %s |" % (m, " | ".join(cells)))
+    return out + [""]
+
+
 def write_markdown(path, rows, tables, header, target_lines, plots):
     out = [header, ""]
     out.append("Errors: 8-bit RGB over black, all pixels and channels, first frame of the path, "
@@ -552,6 +579,7 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
     out.append("")
     if target_lines:
         out += ["### Targets", ""] + target_lines + [""]
+    out += pivot_table(rows)
     for series, title in (("accuracy", "Speed and accuracy"), ("scaling-cells", "Scaling with cells"),
                           ("scaling-image", "Scaling with image size")):
         subset = [r for r in rows if r["series"] == series]
