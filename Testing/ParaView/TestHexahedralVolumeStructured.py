@@ -1,0 +1,45 @@
+"""pvbatch: a structured grid (../shared/data/bluntfin/bluntfin.vts) offers the
+"Hexahedral Volume" representation, which renders all of its cells as hexahedra
+(no tetrahedralisation) and shows the flow (non-background pixels)."""
+import os
+import sys
+import tempfile
+
+from paraview.simple import *  # noqa: F401,F403
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+LoadPlugin(sys.argv[1], remote=False, ns=globals())
+reader = XMLStructuredGridReader(  # noqa: F405
+    FileName=[os.path.join(os.environ["HEXVOLUME_DATA_DIR"], "bluntfin", "bluntfin.vts")])
+view = CreateView("RenderView")  # noqa: F405
+view.ViewSize = [128, 128]
+view.OrientationAxesVisibility = 0
+if hasattr(view, "UseColorPaletteForBackground"):
+    view.UseColorPaletteForBackground = 0
+view.Background = [0.0, 0.0, 0.0]
+display = Show(reader, view)  # noqa: F405
+types = display.GetProperty("RepresentationTypesInfo").GetData()
+if "Hexahedral Volume" not in types:
+    print("FAIL: structured grids are not offered Hexahedral Volume:", types)
+    sys.exit(1)
+display.SetRepresentationType("Hexahedral Volume")
+ColorBy(display, ("POINTS", "Density"))  # noqa: F405
+Render(view)  # noqa: F405
+display.SMProxy.UpdatePropertyInformation()
+cells = display.SMProxy.GetProperty("HexVolumeRenderedCells").GetElement(0)
+with tempfile.TemporaryDirectory() as tmp:
+    SaveScreenshot(os.path.join(tmp, "shot.png"), view, ImageResolution=[128, 128])  # noqa: F405
+    png = vtkPNGReader()
+    png.SetFileName(os.path.join(tmp, "shot.png"))
+    png.Update()
+    image = vtk_to_numpy(png.GetOutput().GetPointData().GetScalars())
+lit = int((image[:, :3].max(axis=1) > 8).sum())
+print("bluntfin.vts as Hexahedral Volume: %d cells rendered, %d of %d pixels lit" % (cells, lit, len(image)))
+if cells != 39 * 31 * 31:
+    print("FAIL: expected the 39 x 31 x 31 = 37479 hexahedra")
+    sys.exit(1)
+if lit < len(image) // 20:
+    print("FAIL: nearly empty image")
+    sys.exit(1)
+print("OK")
