@@ -44,6 +44,7 @@ if (HEXVOLUME_BUILD_PARAVIEW_PLUGIN)
     LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
     TARGET            HexVolume::paraview_plugins
     AUTOLOAD          ${hexvolume_plugins})
+  set(HEXVOLUME_EXPAT_COMPAT "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/libhexvolume_expat_compat.so")
   set(HEXVOLUME_PLUGIN_DIR
     "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/HexVolumePlugin")
 else ()

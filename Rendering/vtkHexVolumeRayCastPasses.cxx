@@ -74,8 +74,14 @@ vtkHexVolumeRayCastPasses::~vtkHexVolumeRayCastPasses()
   this->Release();
 }
 
-bool vtkHexVolumeRayCastPasses::SetContext(vtkOpenGLRenderWindow* window, std::string& error)
+bool vtkHexVolumeRayCastPasses::SetContext(vtkRenderer* ren, std::string& error)
 {
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (!window)
+  {
+    error = "an OpenGL render window is needed.";
+    return false;
+  }
   if (this->Context != window)
   {
     this->Release();

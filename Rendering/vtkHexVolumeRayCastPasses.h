@@ -77,10 +77,11 @@ public:
   vtkHexVolumeRayCastPasses& operator=(const vtkHexVolumeRayCastPasses&) = delete;
 
   /**
-   * Make `window` the context of the GL objects (releasing those of another one).
-   * Returns false, with `error` set, if it lacks OpenGL 4.3.
+   * Make the renderer's window the context of the GL objects (releasing those of
+   * another one). Returns false, with `error` set, if it is no OpenGL window or lacks
+   * OpenGL 4.3.
    */
-  bool SetContext(vtkOpenGLRenderWindow* window, std::string& error);
+  bool SetContext(vtkRenderer* ren, std::string& error);
   vtkOpenGLRenderWindow* GetContext() const { return this->Context; }
   /// Largest shader storage buffer this context allows (bytes; 0 if unknown).
   long long GetMaxStorageBlockSize() const { return this->MaxStorageBlockSize; }

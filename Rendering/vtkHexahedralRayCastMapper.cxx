@@ -134,14 +134,8 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double start = vtkTimerLog::GetUniversalTime();
   Internals& impl = *this->Impl;
-  auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  if (!renWin)
-  {
-    vtkErrorMacro("vtkHexahedralRayCastMapper needs an OpenGL render window.");
-    return;
-  }
   std::string error;
-  if (!impl.Passes.SetContext(renWin, error))
+  if (!impl.Passes.SetContext(ren, error))
   {
     impl.Release(); // a new context: everything is uploaded again
     vtkErrorMacro(<< error);

@@ -114,14 +114,8 @@ void vtkRegularGridRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double start = vtkTimerLog::GetUniversalTime();
   Internals& impl = *this->Impl;
-  auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  if (!renWin)
-  {
-    vtkErrorMacro("vtkRegularGridRayCastMapper needs an OpenGL render window.");
-    return;
-  }
   std::string error;
-  if (!impl.Passes.SetContext(renWin, error))
+  if (!impl.Passes.SetContext(ren, error))
   {
     impl.Invalidate();
     vtkErrorMacro(<< error);

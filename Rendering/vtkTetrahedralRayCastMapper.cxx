@@ -146,14 +146,8 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double start = vtkTimerLog::GetUniversalTime();
   Internals& impl = *this->Impl;
-  auto* renWin = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  if (!renWin)
-  {
-    vtkErrorMacro("vtkTetrahedralRayCastMapper needs an OpenGL render window.");
-    return;
-  }
   std::string error;
-  if (!impl.Passes.SetContext(renWin, error))
+  if (!impl.Passes.SetContext(ren, error))
   {
     impl.Invalidate();
     vtkErrorMacro(<< error);

@@ -1,11 +1,12 @@
 # ParaView tests, run by pvbatch; the plugin is loaded explicitly by path
-# (PV_PLUGIN_PATH is cleared so that it is not auto-loaded a second time).
+# (PV_PLUGIN_PATH is cleared so that it is not auto-loaded a second time), with the
+# expat shim preloaded as build/hexvolume-env.sh does (Plugin/ExpatCompat).
 set(_hv_plugin "${HEXVOLUME_PLUGIN_DIR}/HexVolumePlugin.so")
 foreach (test IN ITEMS TestPluginLoad TestHexahedralVolumeStructured)
   add_test(NAME "HexVolume::ParaView::${test}"
     COMMAND ParaView::pvbatch --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/${test}.py" "${_hv_plugin}")
   set_tests_properties("HexVolume::ParaView::${test}" PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR}"
+    ENVIRONMENT "PV_PLUGIN_PATH=;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR};LD_PRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
     LABELS "HexVolume;paraview" TIMEOUT 600)
 endforeach ()
 
@@ -16,6 +17,7 @@ add_test(NAME "HexVolume::ParaView::TestPluginLoadGUI"
     "-DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/TestPluginLoadGUI.py"
     "-DPLUGIN=${_hv_plugin}"
     "-DRESULT=${HEXVOLUME_TEST_OUTPUT_DIR}/TestPluginLoadGUI.txt"
+    "-DPRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/TestPluginLoadGUI.cmake")
 set_tests_properties("HexVolume::ParaView::TestPluginLoadGUI" PROPERTIES
   LABELS "HexVolume;paraview;window" TIMEOUT 600)
@@ -29,5 +31,5 @@ add_test(NAME "HexVolume::ParaView::TestHexahedralVolumeRepresentation"
     "$<TARGET_FILE:ParaView::pvbatch>" "${_hv_plugin}"
     "${HEXVOLUME_BASELINE_DIR}/TestHexahedralVolumeRepresentation.png")
 set_tests_properties("HexVolume::ParaView::TestHexahedralVolumeRepresentation" PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${HEXVOLUME_VTK_TREE}/lib/python3.11/site-packages;LD_LIBRARY_PATH=${HEXVOLUME_VTK_TREE}/lib;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR};HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR}"
+  ENVIRONMENT "PYTHONPATH=${HEXVOLUME_VTK_TREE}/lib/python3.11/site-packages;LD_LIBRARY_PATH=${HEXVOLUME_VTK_TREE}/lib;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR};HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR};LD_PRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
   LABELS "HexVolume;paraview;window" TIMEOUT 900)

@@ -1,9 +1,10 @@
 # ctest wrapper: run the ParaView GUI with TestPluginLoadGUI.py and check its result file.
-# -D PARAVIEW=... -D SCRIPT=... -D PLUGIN=... -D RESULT=...
+# -D PARAVIEW=... -D SCRIPT=... -D PLUGIN=... -D RESULT=... -D PRELOAD=...
 file(REMOVE "${RESULT}")
 set(ENV{HEXVOLUME_PLUGIN} "${PLUGIN}")
 set(ENV{HEXVOLUME_GUI_RESULT} "${RESULT}")
 set(ENV{PV_PLUGIN_PATH} "")
+set(ENV{LD_PRELOAD} "${PRELOAD}")
 execute_process(
   COMMAND "${PARAVIEW}" --dr "--script=${SCRIPT}"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
