@@ -20,13 +20,33 @@
 typedef void* Parser;
 typedef unsigned char Bool;
 
+/*
+ * expat's own definition of `name`: the next one in the global scope, or, for a
+ * library loaded with RTLD_LOCAL that brought expat along (Mesa's drivers do, for
+ * their configuration files), expat itself opened by name.
+ */
+static void* Real(const char* name)
+{
+  void* f = dlsym(RTLD_NEXT, name);
+  if (!f)
+  {
+    static void* expat = NULL;
+    if (!expat)
+    {
+      expat = dlopen("libexpat.so.1", RTLD_NOW | RTLD_LOCAL);
+    }
+    f = expat ? dlsym(expat, name) : NULL;
+  }
+  return f;
+}
+
 static void DisableReparseDeferral(Parser parser)
 {
   static Bool (*setDeferral)(Parser, Bool) = NULL;
   static int looked = 0;
   if (!looked)
   {
-    *(void**)(&setDeferral) = dlsym(RTLD_NEXT, "XML_SetReparseDeferralEnabled");
+    *(void**)(&setDeferral) = Real("XML_SetReparseDeferralEnabled");
     looked = 1;
   }
   if (parser && setDeferral)
@@ -40,12 +60,12 @@ typedef Parser (*CreateNSFunction)(const char*, char);
 typedef Parser (*CreateMMFunction)(const char*, const void*, const char*);
 typedef Bool (*ResetFunction)(Parser, const char*);
 
-/* The next definition of `name` (expat's own), looked up once. */
+/* expat's definition of `name`, looked up once. */
 #define HEXVOLUME_REAL(name, type)                                                                 \
   static type real = NULL;                                                                         \
   if (!real)                                                                                       \
   {                                                                                                \
-    *(void**)(&real) = dlsym(RTLD_NEXT, name);                                                     \
+    *(void**)(&real) = Real(name);                                                                 \
   }
 
 Parser XML_ParserCreate(const char* encoding)
