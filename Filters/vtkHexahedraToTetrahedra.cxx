@@ -285,7 +285,8 @@ int vtkHexahedraToTetrahedra::RequestData(
   }
 
   // Hexahedra (topology, orientation, adjacency) through the same preparation the
-  // renderers use; tetrahedra pass through; the rest is skipped.
+  // renderers use, wedges and pyramids as collapsed hexahedra (their flat pieces are
+  // dropped below); tetrahedra pass through; the rest is skipped.
   std::vector<vtkIdType> passThrough;
   vtkIdType hexahedra = 0;
   for (vtkIdType c = 0; c < input->GetNumberOfCells(); ++c)
@@ -295,7 +296,7 @@ int vtkHexahedraToTetrahedra::RequestData(
     {
       passThrough.push_back(c);
     }
-    else if (type == VTK_HEXAHEDRON || type == VTK_VOXEL)
+    else if (type == VTK_HEXAHEDRON || type == VTK_VOXEL || type == VTK_WEDGE || type == VTK_PYRAMID)
     {
       ++hexahedra;
     }
@@ -314,9 +315,40 @@ int vtkHexahedraToTetrahedra::RequestData(
   }
   const vtkIdType numHex = hasHexahedra ? mesh->GetNumberOfCells() : 0;
   const std::vector<vtkIdType>& cellPoints = mesh->GetCellPoints();
-  const std::vector<vtkIdType>& neighbors = mesh->GetFaceNeighbors();
   const std::vector<signed char>& orientation = mesh->GetOrientation();
   const std::vector<vtkIdType>& originalIds = mesh->GetOriginalCellIds();
+  // The mesh holds the tetrahedra too (as collapsed hexahedra); they pass through
+  // instead. Triangles have no diagonal: only quadrilateral faces tie neighbours'
+  // splits together.
+  std::vector<char> passesThrough(static_cast<size_t>(numHex), 0);
+  std::vector<vtkIdType> neighbors = mesh->GetFaceNeighbors();
+  for (vtkIdType c = 0; c < numHex; ++c)
+  {
+    passesThrough[c] = input->GetCellType(originalIds[c]) == VTK_TETRA;
+    for (int f = 0; f < 6; ++f)
+    {
+      vtkIdType ids[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        ids[k] = cellPoints[8 * c + hvn::kHexFaces[f][k]];
+      }
+      if (passesThrough[c] || vtkHexahedralMesh::FaceKey(ids)[3] < 0)
+      {
+        neighbors[6 * c + f] = -1;
+      }
+    }
+  }
+  for (vtkIdType c = 0; c < numHex; ++c)
+  {
+    for (int f = 0; f < 6; ++f)
+    {
+      const vtkIdType n = neighbors[6 * c + f];
+      if (n >= 0 && passesThrough[n])
+      {
+        neighbors[6 * c + f] = -1;
+      }
+    }
+  }
 
   // Which split each hexahedron gets: parity 0/1 (five) or -1 (six).
   std::vector<int> parity(static_cast<size_t>(numHex), -1);
@@ -490,6 +522,10 @@ int vtkHexahedraToTetrahedra::RequestData(
       {
         break;
       }
+    }
+    if (passesThrough[c])
+    {
+      continue;
     }
     const vtkIdType* ids = &cellPoints[8 * c];
     const vtkIdType source = originalIds[c];
@@ -714,7 +750,8 @@ int vtkHexahedraToTetrahedra::RequestData(
   }
   if (this->NumberOfSkippedCells > 0)
   {
-    vtkWarningMacro("Skipped " << this->NumberOfSkippedCells << " cells that are neither hexahedra nor tetrahedra.");
+    vtkWarningMacro("Skipped " << this->NumberOfSkippedCells
+                    << " cells that are neither hexahedra, wedges, pyramids nor tetrahedra.");
   }
   output->SetPoints(points);
   output->SetCells(VTK_TETRA, tets);

@@ -30,7 +30,9 @@
  * input) dropped; inverted and degenerate input cells get a warning naming their ids.
  * Point data passes through, cell data is copied to each child, and the cell array
  * "OriginalCellId" gives each tetrahedron's input cell. Tetrahedra in the input pass
- * through; other cell types are skipped with one warning.
+ * through; wedges and pyramids are split as the collapsed hexahedra they are
+ * (vtkHexahedralMesh::HexahedronCorners: 3 and 2 tetrahedra after the flat ones are
+ * dropped); other cell types are skipped with one warning.
  */
 #ifndef vtkHexahedraToTetrahedra_h
 #define vtkHexahedraToTetrahedra_h

@@ -149,6 +149,39 @@ inline void CubicAlongSegment(const T a[8], const Vec3<T>& p0, const Vec3<T>& dp
   c[3] = a[7] * (dr * ds * dt);
 }
 
+/**
+ * The cubic c[0] + c[1] l + c[2] l^2 + c[3] l^3 through the values f[k] at
+ * l = k / 3 (k = 0..3). Used for a segment through a collapsed cell (a wedge, pyramid
+ * or tetrahedron written as a hexahedron): there the straight ray's parametric path is
+ * far from straight, so CubicAlongSegment is no approximation of the field; four
+ * samples mapped back by InvertTrilinear are (and are exact for a field the cell
+ * reproduces, a linear one).
+ */
+template <typename T>
+inline void CubicThroughSamples(const T f[4], T c[4])
+{
+  c[0] = f[0];
+  c[1] = T(0.5) * (T(-11) * f[0] + T(18) * f[1] - T(9) * f[2] + T(2) * f[3]);
+  c[2] = T(4.5) * (T(2) * f[0] - T(5) * f[1] + T(4) * f[2] - f[3]);
+  c[3] = T(4.5) * (-f[0] + T(3) * f[1] - T(3) * f[2] + f[3]);
+}
+
+/// Whether two of a cell's corners (VTK hexahedron order) share a point: an edge collapsed.
+template <typename Id>
+inline bool HasCollapsedEdge(const Id ids[8])
+{
+  static const int edges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 },
+    { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+  for (const auto& e : edges)
+  {
+    if (ids[e[0]] == ids[e[1]])
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 template <typename T>
 inline T EvaluateCubic(const T c[4], T lambda)
 {

@@ -46,11 +46,11 @@ signed char CellOrientation(const double* points, const vtkIdType ids[8])
   return det > 0 ? 1 : -1;
 }
 
-struct FaceKey
+struct KeyedFace
 {
   std::array<vtkIdType, 4> Ids;
   vtkIdType CellFace; // cell * 6 + face
-  bool operator<(const FaceKey& o) const
+  bool operator<(const KeyedFace& o) const
   {
     return this->Ids != o.Ids ? this->Ids < o.Ids : this->CellFace < o.CellFace;
   }
@@ -75,11 +75,56 @@ void vtkHexahedralMesh::CanonicalFace(const vtkIdType ids[4], std::array<int, 4>
   }
 }
 
+bool vtkHexahedralMesh::HexahedronCorners(int type, vtkIdType npts, const vtkIdType* pts, vtkIdType ids[8])
+{
+  // Corner lists as hexahedra. The collapsed hexahedron's trilinear map restricted to
+  // a wedge, pyramid or tetrahedron is that cell's own interpolation (VTK's shape
+  // functions), so the field is exact. VTK's wedge runs its base the other way round.
+  static const int voxel[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
+  static const int wedge[8] = { 0, 2, 1, 1, 3, 5, 4, 4 };
+  static const int pyramid[8] = { 0, 1, 2, 3, 4, 4, 4, 4 };
+  static const int tetra[8] = { 0, 1, 2, 2, 3, 3, 3, 3 };
+  const int* corners = nullptr;
+  vtkIdType expected = 8;
+  switch (type)
+  {
+    case VTK_HEXAHEDRON:
+      break;
+    case VTK_VOXEL:
+      corners = voxel;
+      break;
+    case VTK_WEDGE:
+      corners = wedge;
+      expected = 6;
+      break;
+    case VTK_PYRAMID:
+      corners = pyramid;
+      expected = 5;
+      break;
+    case VTK_TETRA:
+      corners = tetra;
+      expected = 4;
+      break;
+    default:
+      return false;
+  }
+  if (npts != expected)
+  {
+    return false;
+  }
+  for (int k = 0; k < 8; ++k)
+  {
+    ids[k] = pts[corners ? corners[k] : k];
+  }
+  return true;
+}
+
 bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
 {
   this->Points.clear();
   this->CellPoints.clear();
   this->FaceNeighbors.clear();
+  this->NeighborFaces.clear();
   this->Orientation.clear();
   this->OriginalCellIds.clear();
   this->Scalars.clear();
@@ -125,18 +170,12 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
   const vtkIdType* pts = nullptr;
   for (vtkIdType cellId = 0; cellId < numCells; ++cellId)
   {
-    const int type = grid->GetCellType(cellId);
-    if (type != VTK_HEXAHEDRON && type != VTK_VOXEL)
+    grid->GetCellPoints(cellId, npts, pts);
+    vtkIdType ids[8];
+    if (!vtkHexahedralMesh::HexahedronCorners(grid->GetCellType(cellId), npts, pts, ids))
     {
       ++this->NumberOfSkippedCells;
       continue;
-    }
-    grid->GetCellPoints(cellId, npts, pts);
-    vtkIdType ids[8];
-    static const int voxelToHex[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
-    for (int k = 0; k < 8; ++k)
-    {
-      ids[k] = pts[type == VTK_VOXEL ? voxelToHex[k] : k];
     }
     const signed char orientation = CellOrientation(this->Points.data(), ids);
     this->NumberOfInvertedCells += orientation < 0 ? 1 : 0;
@@ -148,37 +187,56 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
   if (this->NumberOfSkippedCells > 0 && this->WarnAboutSkippedCells)
   {
     vtkWarningMacro("Skipped " << this->NumberOfSkippedCells << " of " << numCells
-                               << " cells that are not hexahedra.");
+                               << " cells that are neither hexahedra, wedges, pyramids nor tetrahedra"
+                               << " (polyhedra, quadratic or lower-dimensional cells).");
   }
   if (this->Orientation.empty())
   {
-    vtkErrorMacro("Build: the grid has no hexahedron.");
+    vtkErrorMacro("Build: the grid has no hexahedron, wedge, pyramid or tetrahedron.");
     return false;
   }
   this->BuildAdjacency();
   return true;
 }
 
+std::array<vtkIdType, 4> vtkHexahedralMesh::FaceKey(const vtkIdType ids[4])
+{
+  std::array<vtkIdType, 4> key = { ids[0], ids[1], ids[2], ids[3] };
+  std::sort(key.begin(), key.end());
+  // A triangle is the same face whichever corner a cell repeats: keep distinct ids.
+  auto end = std::unique(key.begin(), key.end());
+  std::fill(end, key.end(), vtkIdType(-1));
+  return key;
+}
+
 void vtkHexahedralMesh::BuildAdjacency()
 {
   const vtkIdType numCells = this->GetNumberOfCells();
-  std::vector<FaceKey> keys(static_cast<size_t>(numCells) * 6);
+  std::vector<KeyedFace> keys;
+  keys.reserve(static_cast<size_t>(numCells) * 6);
+  this->FaceNeighbors.assign(static_cast<size_t>(numCells) * 6, -1);
+  this->NeighborFaces.assign(static_cast<size_t>(numCells) * 6, -1);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     for (int f = 0; f < 6; ++f)
     {
-      FaceKey& key = keys[6 * c + f];
+      vtkIdType ids[4];
       for (int k = 0; k < 4; ++k)
       {
-        key.Ids[k] = this->CellPoints[8 * c + hvn::kHexFaces[f][k]];
+        ids[k] = this->CellPoints[8 * c + hvn::kHexFaces[f][k]];
       }
-      std::sort(key.Ids.begin(), key.Ids.end());
-      key.CellFace = 6 * c + f;
+      KeyedFace key{ vtkHexahedralMesh::FaceKey(ids), 6 * c + f };
+      if (key.Ids[2] < 0)
+      {
+        // Collapsed to an edge or a point (pinched cells): no area, no neighbour.
+        this->FaceNeighbors[6 * c + f] = kCollapsedFace;
+        continue;
+      }
+      keys.push_back(key);
     }
   }
   std::sort(keys.begin(), keys.end());
-  this->FaceNeighbors.assign(keys.size(), -1);
-  for (size_t i = 0; i + 1 < keys.size();)
+  for (size_t i = 0; i < keys.size();)
   {
     size_t j = i + 1;
     while (j < keys.size() && keys[j].Ids == keys[i].Ids)
@@ -187,8 +245,11 @@ void vtkHexahedralMesh::BuildAdjacency()
     }
     if (j - i == 2)
     {
-      this->FaceNeighbors[keys[i].CellFace] = keys[i + 1].CellFace / 6;
-      this->FaceNeighbors[keys[i + 1].CellFace] = keys[i].CellFace / 6;
+      const vtkIdType a = keys[i].CellFace, b = keys[i + 1].CellFace;
+      this->FaceNeighbors[a] = b / 6;
+      this->FaceNeighbors[b] = a / 6;
+      this->NeighborFaces[a] = static_cast<signed char>(b % 6);
+      this->NeighborFaces[b] = static_cast<signed char>(a % 6);
     }
     // A face shared by more than two cells is non-manifold: left as boundary on all sides.
     i = j;

@@ -35,9 +35,10 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /**
-   * Take the hexahedra (and voxels) of `grid`. Cells of other types are skipped and
+   * Take the hexahedra and voxels of `grid`, and its wedges, pyramids and tetrahedra
+   * as collapsed hexahedra (HexahedronCorners). Cells of other types are skipped and
    * counted (GetNumberOfSkippedCells), with one warning. Returns false, with an
-   * error, when the grid is null or has no hexahedron.
+   * error, when the grid is null or has none of these cells.
    */
   bool Build(vtkUnstructuredGrid* grid);
 
@@ -77,8 +78,12 @@ public:
   const std::vector<double>& GetPoints() const { return this->Points; }
   /// 8 point ids per cell, VTK hexahedron order.
   const std::vector<vtkIdType>& GetCellPoints() const { return this->CellPoints; }
-  /// 6 per cell: neighbour cell across face f (vtkHexahedron face order), or -1 on the boundary.
+  /// 6 per cell: neighbour cell across face f (vtkHexahedron face order), -1 on the
+  /// boundary, kCollapsedFace for a face collapsed to an edge or a point.
   const std::vector<vtkIdType>& GetFaceNeighbors() const { return this->FaceNeighbors; }
+  static constexpr vtkIdType kCollapsedFace = -2;
+  /// 6 per cell: the neighbour's face (0..5) that is face f, or -1 where there is none.
+  const std::vector<signed char>& GetNeighborFaces() const { return this->NeighborFaces; }
   /// +1, -1 or 0 per cell.
   const std::vector<signed char>& GetOrientation() const { return this->Orientation; }
   /// Cell id in the input grid of each kept cell.
@@ -92,6 +97,19 @@ public:
    * canonical cycle runs against the cell's (then its normal points the other way).
    */
   static void CanonicalFace(const vtkIdType ids[4], std::array<int, 4>& order, bool& reversed);
+
+  /**
+   * The point ids of a face as a set: sorted, distinct, padded with -1 (a triangle
+   * written as a quad with a repeated corner has a -1 last; a collapsed face two).
+   */
+  static std::array<vtkIdType, 4> FaceKey(const vtkIdType ids[4]);
+
+  /**
+   * The eight corners (VTK hexahedron order) of a cell of the given type as a
+   * hexahedron: voxels reordered, wedges, pyramids and tetrahedra collapsed (repeated
+   * points). False for any other type or a wrong number of points.
+   */
+  static bool HexahedronCorners(int type, vtkIdType npts, const vtkIdType* pts, vtkIdType ids[8]);
 #endif
 
 protected:
@@ -103,6 +121,7 @@ protected:
   std::vector<double> Points;
   std::vector<vtkIdType> CellPoints;
   std::vector<vtkIdType> FaceNeighbors;
+  std::vector<signed char> NeighborFaces;
   std::vector<signed char> Orientation;
   std::vector<vtkIdType> OriginalCellIds;
   std::vector<double> Scalars;

@@ -193,7 +193,8 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       cellData[8 * c] |= orientation[c] < 0 ? kInvertedBit : (orientation[c] == 0 ? kDegenerateBit : 0u);
     }
-    // Neighbour and the face by which it is entered, found by matching point sets.
+    // Neighbour and the face by which it is entered; collapsed faces have neither.
+    const std::vector<signed char>& neighborFaces = impl.Mesh->GetNeighborFaces();
     std::vector<int32_t> neighborData(neighbors.size(), -1);
     std::vector<uint32_t> boundary;
     for (vtkIdType c = 0; c < numCells; ++c)
@@ -201,32 +202,13 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (int f = 0; f < 6; ++f)
       {
         const vtkIdType n = neighbors[6 * c + f];
-        if (n < 0)
+        if (n >= 0)
         {
-          if (orientation[c] != 0)
-          {
-            boundary.push_back(static_cast<uint32_t>(c << 3 | f));
-          }
-          continue;
+          neighborData[6 * c + f] = static_cast<int32_t>(n << 3 | neighborFaces[6 * c + f]);
         }
-        std::array<vtkIdType, 4> mine, theirs;
-        for (int k = 0; k < 4; ++k)
+        else if (n == -1 && orientation[c] != 0)
         {
-          mine[k] = cellPoints[8 * c + hvn::kHexFaces[f][k]];
-        }
-        std::sort(mine.begin(), mine.end());
-        for (int g = 0; g < 6; ++g)
-        {
-          for (int k = 0; k < 4; ++k)
-          {
-            theirs[k] = cellPoints[8 * n + hvn::kHexFaces[g][k]];
-          }
-          std::sort(theirs.begin(), theirs.end());
-          if (theirs == mine)
-          {
-            neighborData[6 * c + f] = static_cast<int32_t>(n << 3 | g);
-            break;
-          }
+          boundary.push_back(static_cast<uint32_t>(c << 3 | f));
         }
       }
     }

@@ -108,6 +108,30 @@ vec4 CubicAlongSegment(float a[8], vec3 p0, vec3 dp)
   return c;
 }
 
+// The cubic through f[k] at lambda = k / 3 (segments through collapsed cells).
+vec4 CubicThroughSamples(float f[4])
+{
+  vec4 c;
+  c.x = f[0];
+  c.y = 0.5 * (-11.0 * f[0] + 18.0 * f[1] - 9.0 * f[2] + 2.0 * f[3]);
+  c.z = 4.5 * (2.0 * f[0] - 5.0 * f[1] + 4.0 * f[2] - f[3]);
+  c.w = 4.5 * (-f[0] + 3.0 * f[1] - 3.0 * f[2] + f[3]);
+  return c;
+}
+
+bool HasCollapsedEdge(uint ids[8])
+{
+  const int edges[24] = int[24](0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4, 0, 4, 1, 5, 2, 6, 3, 7);
+  for (int e = 0; e < 12; ++e)
+  {
+    if (ids[edges[2 * e]] == ids[edges[2 * e + 1]])
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 float EvaluateCubic(vec4 c, float lambda)
 {
   return ((c.w * lambda + c.z) * lambda + c.y) * lambda + c.x;

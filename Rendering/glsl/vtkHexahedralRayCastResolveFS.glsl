@@ -14,8 +14,10 @@ uniform float CrossingTolerance;
 layout(location = 0) out vec4 fragOutput0;
 
 
-// The scalar field of a cell along the segment p0 -> p1 (parametric), as a cubic.
-bool SegmentCubic(uint cell, Cell c, vec3 p0, vec3 p1, out vec4 cubic)
+// The scalar field of a cell along the ray from t0 (parametric p0) to t1 (p1), as a
+// cubic in lambda = (t - t0) / (t1 - t0): along the straight parametric segment, or in
+// a collapsed cell through samples at lambda = 1/3, 2/3 mapped back to the cell.
+bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, out vec4 cubic)
 {
   if (CellScalars != 0)
   {
@@ -33,6 +35,23 @@ bool SegmentCubic(uint cell, Cell c, vec3 p0, vec3 p1, out vec4 cubic)
   float a[8];
   TrilinearCoefficients(f, a);
   cubic = CubicAlongSegment(a, p0, p1 - p0);
+  if (HasCollapsedEdge(c.Ids))
+  {
+    vec3 ax[8];
+    TrilinearCoefficientsVec(c.X, ax);
+    float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+    float samples[4];
+    samples[0] = cubic.x;
+    samples[3] = EvaluateTrilinear(a, p1);
+    for (int k = 1; k < 3; ++k)
+    {
+      float lambda = float(k) / 3.0;
+      vec3 p;
+      bool found = InvertTrilinear(ax, o + mix(t0, t1, lambda) * d, mix(p0, p1, lambda), 8, 1e-5, 1e-6 * size, p);
+      samples[k] = found ? EvaluateTrilinear(a, clamp(p, 0.0, 1.0)) : EvaluateCubic(cubic, lambda);
+    }
+    cubic = CubicThroughSamples(samples);
+  }
   return finite;
 }
 
@@ -168,7 +187,7 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
       t1 = tMax;
     }
     vec4 cubic;
-    if (SegmentCubic(cell, c, p0, p1, cubic))
+    if (SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic))
     {
       CompositeFrontToBack(acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
     }

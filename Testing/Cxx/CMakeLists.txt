@@ -10,6 +10,7 @@ set(hexvolume_cxx_tests
   TestGaussLegendre.cxx
   TestHexahedralRayCastMapperAccuracy.cxx
   TestHexahedralRayCastMapperImage.cxx
+  TestHexahedralRayCastMapperMixedCells.cxx
   TestHexahedralRayCastMapperScenes.cxx
   TestHexahedralRayCastMapperUploads.cxx
   TestHexahedralRayCastMapperWatertight.cxx
@@ -33,7 +34,7 @@ set(hexvolume_cxx_tests
 set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
   TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper
-  TestHexVolumeMapper)
+  TestHexVolumeMapper TestHexahedralRayCastMapperMixedCells)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
