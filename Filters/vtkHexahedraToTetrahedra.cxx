@@ -175,13 +175,33 @@ bool PrismTets(const std::array<int, 3>& b, const std::array<int, 3>& t, const s
  * interior points: the five-split when the diagonals are the alternating pattern,
  * else two prisms (cut through two parallel diagonals of opposite faces) of three
  * tetrahedra each. Every combinatorial candidate is offered to `valid` (the geometry:
- * a strongly twisted cell can turn a candidate's tetrahedron inside out); the first it
- * accepts is kept. False when none is: the cell needs an interior point.
+ * a strongly twisted cell can turn a candidate's tetrahedron inside out); of those it
+ * accepts, the one that is smallest as a sorted list of global point-id sets is kept,
+ * so that the choice does not depend on the cell's corner order (a mesh written
+ * left-handed splits like its right-handed twin). False when none is accepted: the
+ * cell needs an interior point.
  */
 template <typename Valid>
-bool SplitWithDiagonals(const std::array<Diagonal, 6>& diagonals, Valid&& valid, std::vector<LocalTet>& out)
+bool SplitWithDiagonals(
+  const vtkIdType ids[8], const std::array<Diagonal, 6>& diagonals, Valid&& valid, std::vector<LocalTet>& out)
 {
   out.clear();
+  std::vector<std::array<vtkIdType, 4>> bestKey;
+  auto offer = [&](const std::vector<LocalTet>& tets) {
+    std::vector<std::array<vtkIdType, 4>> key;
+    for (const LocalTet& t : tets)
+    {
+      std::array<vtkIdType, 4> g = { ids[t[0]], ids[t[1]], ids[t[2]], ids[t[3]] };
+      std::sort(g.begin(), g.end());
+      key.push_back(g);
+    }
+    std::sort(key.begin(), key.end());
+    if ((out.empty() || key < bestKey) && valid(tets))
+    {
+      out = tets;
+      bestKey = key;
+    }
+  };
   for (int parity = 0; parity < 2; ++parity)
   {
     bool alternating = true;
@@ -235,14 +255,13 @@ bool SplitWithDiagonals(const std::array<Diagonal, 6>& diagonals, Valid&& valid,
         }
         ok = ok && PrismTets(bottom, top, quad, tets);
       }
-      if (ok && valid(tets))
+      if (ok)
       {
-        out = tets;
-        return true;
+        offer(tets);
       }
     }
   }
-  return false;
+  return !out.empty();
 }
 
 Kernel::Point_3 ToPoint(vtkPoints* points, vtkIdType id)
@@ -399,7 +418,19 @@ int vtkHexahedraToTetrahedra::RequestData(
           ++conflicts;
           continue;
         }
-        parity[start] = p0 < 0 ? 0 : p0;
+        if (p0 < 0)
+        {
+          // Free to choose: the class of the cell's smallest global point id, so that
+          // the choice (and all it propagates) does not depend on the corner order
+          // (a mesh written left-handed splits like its right-handed twin).
+          const vtkIdType* ids = &cellPoints[8 * start];
+          const int smallest = static_cast<int>(std::min_element(ids, ids + 8) - ids);
+          parity[start] = InParityClass(smallest, 0) ? 0 : 1;
+        }
+        else
+        {
+          parity[start] = p0;
+        }
         queue.push_back(start);
         while (!queue.empty())
         {
@@ -580,7 +611,7 @@ int vtkHexahedraToTetrahedra::RequestData(
       }
       return std::abs(sum - std::abs(enclosed)) <= 1e-9 * scale * scale * scale;
     };
-    if (SplitWithDiagonals(diagonals, valid, local))
+    if (SplitWithDiagonals(ids, diagonals, valid, local))
     {
       for (const LocalTet& t : local)
       {
@@ -611,30 +642,54 @@ int vtkHexahedraToTetrahedra::RequestData(
     {
       for (int j = i + 1; j < 12 && !selfIntersecting; ++j)
       {
-        // Triangles that share a point touch there by construction; collapsed ones
-        // (a repeated point) have no area to cut anything.
-        bool shared = false, collapsed = false;
+        // Triangles that share a point touch there by construction, but one can still
+        // pass through the other: then the edge opposite the shared point cuts the
+        // other triangle. Collapsed ones (a repeated point) have no area to cut.
+        bool collapsed = false;
         for (int t : { i, j })
         {
           const std::array<int, 3>& tri = triangles[t];
           collapsed = collapsed || ids[tri[0]] == ids[tri[1]] || ids[tri[1]] == ids[tri[2]] || ids[tri[0]] == ids[tri[2]];
         }
+        int shared = 0;
         for (int a : triangles[i])
         {
           for (int b : triangles[j])
           {
-            shared = shared || ids[a] == ids[b];
+            shared += ids[a] == ids[b] ? 1 : 0;
           }
         }
-        if (shared || collapsed)
+        if (collapsed || shared > 1)
         {
           continue;
         }
+        auto point = [&](int corner) { return ToPoint(points, ids[corner]); };
         auto tri = [&](int t) {
-          return Kernel::Triangle_3(ToPoint(points, ids[triangles[t][0]]), ToPoint(points, ids[triangles[t][1]]),
-            ToPoint(points, ids[triangles[t][2]]));
+          return Kernel::Triangle_3(point(triangles[t][0]), point(triangles[t][1]), point(triangles[t][2]));
         };
-        selfIntersecting = CGAL::do_intersect(tri(i), tri(j));
+        if (shared == 0)
+        {
+          selfIntersecting = CGAL::do_intersect(tri(i), tri(j));
+          continue;
+        }
+        // The edge of triangle `t` opposite the point it shares with triangle `other`.
+        auto opposite = [&](int t, int other) {
+          int end[2], n = 0;
+          for (int a : triangles[t])
+          {
+            bool inOther = false;
+            for (int b : triangles[other])
+            {
+              inOther = inOther || ids[a] == ids[b];
+            }
+            if (!inOther && n < 2)
+            {
+              end[n++] = a;
+            }
+          }
+          return Kernel::Segment_3(point(end[0]), point(end[1]));
+        };
+        selfIntersecting = CGAL::do_intersect(opposite(i, j), tri(j)) || CGAL::do_intersect(opposite(j, i), tri(i));
       }
     }
     if (selfIntersecting)

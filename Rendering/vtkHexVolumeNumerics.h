@@ -425,13 +425,14 @@ constexpr int kMaxQuadratureOrder = 16;
 HEXVOLUME_EXPORT const GaussLegendreRule& GetGaussLegendreRule(int n);
 
 /**
- * Quadrature integration of a piece (thesis method): lambda in [la, lb] of a segment
- * of world length L, scalar f = cubic c, transfer-function interval `tfi`. tau(f(lambda))
- * is a cubic in lambda, so the optical depth is an exact quartic; the colour integral
- * uses the n-point Gauss-Legendre rule (`nodes`, `weights` on [-1,1]).
+ * One Gauss-Legendre rule over a piece: lambda in [la, lb] of a segment of world
+ * length L, scalar f = cubic c, transfer-function interval `tfi`. tau(f(lambda)) is a
+ * cubic in lambda, so the optical depth is an exact quartic; the colour integral uses
+ * the n-point rule (`nodes`, `weights` on [-1,1]). Accurate while the piece's optical
+ * depth stays below about n / 2 (see IntegratePieceQuadrature).
  */
 template <typename T>
-inline PieceResult<T> IntegratePieceQuadrature(const T c[4], T la, T lb, T L,
+inline PieceResult<T> IntegrateSubPieceQuadrature(const T c[4], T la, T lb, T L,
   const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights)
 {
   PieceResult<T> result;
@@ -461,6 +462,40 @@ inline PieceResult<T> IntegratePieceQuadrature(const T c[4], T la, T lb, T L,
     const T depthToX = L * x * (e0 + x * (e1 / T(2) + x * (e2 / T(3) + x * e3 / T(4))));
     result.Color += (T(0.5) * h * L * weights[i] * tau * std::exp(-std::max(depthToX, T(0)))) *
       tfi.Kappa(s);
+  }
+  return result;
+}
+
+/// Transmittance below which a quadrature piece stops: nothing behind can show.
+constexpr double kNegligibleTransmittance = 1e-7;
+/// Most sub-pieces one piece is cut into.
+constexpr int kMaxQuadratureSubPieces = 4096;
+
+/**
+ * Quadrature integration of a piece (thesis method). exp(-depth) is resolved by an
+ * n-point rule only while the optical depth stays below about n / 2, so a thicker
+ * piece (dense media, sharp opacity, large cells) is cut into equal sub-pieces each of
+ * depth at most n / 2 (tau is monotone over a piece, so its largest value is at an
+ * end), composited front to back until the transmittance is negligible.
+ */
+template <typename T>
+inline PieceResult<T> IntegratePieceQuadrature(const T c[4], T la, T lb, T L,
+  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights)
+{
+  PieceResult<T> result;
+  const T h = lb - la;
+  if (!(h > T(0)))
+  {
+    return result;
+  }
+  const T tauMax = std::max(std::max(tfi.Tau(EvaluateCubic(c, la)), tfi.Tau(EvaluateCubic(c, lb))), T(0));
+  const T pieces = std::ceil(tauMax * L * h / (T(0.5) * T(n)));
+  const int count = pieces > T(1) ? static_cast<int>(std::min(pieces, T(kMaxQuadratureSubPieces))) : 1;
+  for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
+  {
+    const T a = la + h * T(k) / T(count);
+    const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
+    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights));
   }
   return result;
 }

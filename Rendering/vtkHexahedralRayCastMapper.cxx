@@ -85,6 +85,9 @@ public:
   vtkMTimeType PropertyTime = 0;
   vtkVolumeProperty* Property = nullptr;
   vtkMTimeType TransferFunctionUploadTime = 0;
+  // Scalars reach the GPU as (s - ScalarOrigin) * ScalarScale, the nodes too.
+  double ScalarOrigin = 0.0;
+  double ScalarScale = 1.0;
 
   vtkHexVolumeRayCastPasses Passes;
   vtkIdType NumberOfBoundaryFaces = 0;
@@ -256,8 +259,23 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       return;
     }
+    // Relative to the data range, in double, so that a narrow range far from zero
+    // (width 1e-6 at 1) keeps its resolution in float; the nodes follow.
+    const double* range = impl.Mesh->GetScalarRange();
+    const double origin = range[0];
+    const double scale = range[1] > range[0] ? 1.0 / (range[1] - range[0]) : 1.0;
+    if (origin != impl.ScalarOrigin || scale != impl.ScalarScale)
+    {
+      impl.ScalarOrigin = origin;
+      impl.ScalarScale = scale;
+      impl.TransferFunctionUploadTime = 0;
+    }
     const std::vector<double>& scalars = impl.Mesh->GetScalars();
-    std::vector<float> scalarData(scalars.begin(), scalars.end());
+    std::vector<float> scalarData(scalars.size());
+    for (size_t i = 0; i < scalars.size(); ++i)
+    {
+      scalarData[i] = static_cast<float>((scalars[i] - origin) * scale);
+    }
     impl.Passes.Upload(ScalarsBinding, scalarData.data(), scalarData.size() * sizeof(float));
     impl.Array = array;
     impl.ArrayTime = array->GetMTime();
@@ -284,7 +302,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (impl.TransferFunctionUploadTime < impl.TransferFunction->GetMTime())
   {
-    const std::vector<float> nodes = impl.TransferFunction->GetShaderTable();
+    const std::vector<float> nodes = impl.TransferFunction->GetShaderTable(impl.ScalarOrigin, impl.ScalarScale);
     impl.Passes.Upload(TransferFunctionBinding, nodes.data(), nodes.size() * sizeof(float));
     impl.TransferFunctionUploadTime = impl.TransferFunction->GetMTime();
     ++this->TransferFunctionUploadCount;
@@ -298,8 +316,11 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (impl.TransferFunction->IsTransparent())
   {
+    // Nothing to draw, and the counters say so.
+    this->LastNumberOfCrossings = this->LastNumberOfLostRays = this->LastNumberOfTruncatedPixels = 0;
+    this->LastNumberOfStepLimitHits = this->LastNumberOfCellSegments = 0;
     this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
-    return; // nothing to draw
+    return;
   }
 
   // 4. Camera (in double, to the mesh centre) and integration settings for the shaders.

@@ -398,6 +398,7 @@ public:
     this->TMax = tMax;
     this->S.BVH->Traverse(o, d, 0.0, tMax, this->Stack, [&](vtkIdType cell) { this->AddCell(cell, o, d); });
     std::sort(this->Intervals.begin(), this->Intervals.end());
+    this->RemoveOverlaps();
     const double rayLength = glm::length(d);
     double inside = 0.0;
     for (const CellInterval& in : this->Intervals)
@@ -417,6 +418,32 @@ public:
   }
 
 private:
+  // Cells do not overlap, but a ray that runs inside a face (or along an edge) shared
+  // by two (or four) cells is inside each of them over the same interval; the field
+  // agrees there, so each stretch of the ray counts once, as in the GPU's walk.
+  // Overlaps of roundoff size are left alone (they keep their face hits).
+  void RemoveOverlaps()
+  {
+    double covered = -std::numeric_limits<double>::infinity();
+    size_t kept = 0;
+    for (CellInterval in : this->Intervals)
+    {
+      const double overlap = covered - in.T0;
+      if (overlap > 1e-9 * (in.T1 - in.T0))
+      {
+        if (in.T1 <= covered)
+        {
+          continue;
+        }
+        in.T0 = covered;
+        in.HasP0 = false;
+      }
+      covered = std::max(covered, in.T1);
+      this->Intervals[kept++] = in;
+    }
+    this->Intervals.resize(kept);
+  }
+
   // The parts of the line o + t d inside one cell, clipped to [0, 1].
   void AddCell(vtkIdType cell, const Vec3& o, const Vec3& d)
   {

@@ -285,13 +285,13 @@ vtkHexVolumeNumerics::TransferFunctionView<float> vtkLinearizedTransferFunction:
   return view;
 }
 
-std::vector<float> vtkLinearizedTransferFunction::GetShaderTable() const
+std::vector<float> vtkLinearizedTransferFunction::GetShaderTable(double origin, double scale) const
 {
   std::vector<float> table;
   table.reserve(5 * this->Scalars.size());
   for (size_t i = 0; i < this->Scalars.size(); ++i)
   {
-    for (double v : { this->Scalars[i], this->Extinctions[i], this->Colors[3 * i], this->Colors[3 * i + 1],
+    for (double v : { (this->Scalars[i] - origin) * scale, this->Extinctions[i], this->Colors[3 * i], this->Colors[3 * i + 1],
            this->Colors[3 * i + 2] })
     {
       table.push_back(static_cast<float>(v));

@@ -92,8 +92,12 @@ public:
   const std::vector<double>& GetScalars() const { return this->Scalars; }
   const std::vector<double>& GetColors() const { return this->Colors; }
   const std::vector<double>& GetExtinctions() const { return this->Extinctions; }
-  /// The table as the shaders read it: per node (s, tau, r, g, b) in float.
-  std::vector<float> GetShaderTable() const;
+  /**
+   * The table as the shaders read it: per node (s, tau, r, g, b) in float, with the
+   * scalar given as (s - origin) * scale, computed in double, so that it keeps its
+   * precision next to scalars uploaded the same way (a data range of width 1e-6 at 1).
+   */
+  std::vector<float> GetShaderTable(double origin = 0.0, double scale = 1.0) const;
 #endif
 
 protected:

@@ -329,7 +329,9 @@ void CompositeFrontToBack(inout PieceResult front, PieceResult back)
   front.Transmittance *= back.Transmittance;
 }
 
-PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+// One Gauss-Legendre rule over the piece (accurate while its depth is below about
+// QuadratureOrder / 2).
+PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
 {
   PieceResult result = EmptyPiece();
   float h = lb - la;
@@ -356,6 +358,31 @@ PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, Interv
     float depthToX = L * x * (e0 + x * (e1 / 2.0 + x * (e2 / 3.0 + x * e3 / 4.0)));
     result.Color += (0.5 * h * L * QuadratureWeights[i] * tau * exp(-max(depthToX, 0.0))) *
       IntervalKappa(tfi, s);
+  }
+  return result;
+}
+
+const float kNegligibleTransmittance = 1e-7;
+const int kMaxQuadratureSubPieces = 4096;
+
+// Thick pieces cut into equal sub-pieces of depth at most QuadratureOrder / 2 (tau is
+// monotone over a piece), composited until the transmittance is negligible.
+PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  PieceResult result = EmptyPiece();
+  float h = lb - la;
+  if (!(h > 0.0))
+  {
+    return result;
+  }
+  float tauMax = max(max(IntervalTau(tfi, EvaluateCubic(c, la)), IntervalTau(tfi, EvaluateCubic(c, lb))), 0.0);
+  float pieces = ceil(tauMax * L * h / (0.5 * float(QuadratureOrder)));
+  int count = pieces > 1.0 ? int(min(pieces, float(kMaxQuadratureSubPieces))) : 1;
+  for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)
+  {
+    float a = la + h * float(k) / float(count);
+    float b = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
+    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi));
   }
   return result;
 }

@@ -9,6 +9,7 @@ set(hexvolume_cxx_tests
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
   TestHexahedralRayCastMapperAccuracy.cxx
+  TestHexahedralRayCastMapperExtremes.cxx
   TestHexahedralRayCastMapperImage.cxx
   TestHexahedralRayCastMapperMixedCells.cxx
   TestHexahedralRayCastMapperScenes.cxx
@@ -34,7 +35,8 @@ set(hexvolume_cxx_tests
 set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMapperAccuracy
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
   TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper
-  TestHexVolumeMapper TestHexahedralRayCastMapperMixedCells)
+  TestHexVolumeMapper TestHexahedralRayCastMapperMixedCells
+  TestHexahedralRayCastMapperExtremes)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)

@@ -1,6 +1,7 @@
 // Compute only what the scene requires: a camera move uploads nothing and rebuilds no
 // table; a transfer-function edit uploads the transfer function only; a new scalar
-// array uploads the scalars only; the geometry is uploaded once. And what the mesh
+// array uploads the scalars (and the node table when its range differs); the geometry
+// is uploaded once. And what the mesh
 // costs on the GPU: at most 80 bytes per hexahedron for a mesh with about as many
 // points as cells.
 #include "HexVolumeMapperTestUtilities.h"
@@ -82,16 +83,28 @@ int TestHexahedralRayCastMapperUploads(int, char*[])
   scene.Mapper->SelectScalarArray("Other");
   scene.Render();
   c = report("after selecting another array");
-  HV_CHECK((c == std::array<int, 4>{ 1, 2, 3, 1 }), "a new array uploaded more than the scalars");
-  other->SetValue(0, 0.25);
-  other->Modified();
+  // The array's range differs: the node table (stored relative to the data range, for
+  // float precision) goes up again with the scalars; nothing else does.
+  HV_CHECK((c == std::array<int, 4>{ 1, 2, 4, 1 }), "a new array uploaded more than the scalars and nodes");
+  {
+    // An edit that keeps the range: a value strictly inside it moved to its middle.
+    double range[2];
+    other->GetRange(range);
+    vtkIdType inner = 0;
+    while (other->GetValue(inner) <= range[0] || other->GetValue(inner) >= range[1])
+    {
+      ++inner;
+    }
+    other->SetValue(inner, 0.5 * (range[0] + range[1]));
+    other->Modified();
+  }
   scene.Render();
   c = report("after editing the array");
-  HV_CHECK((c == std::array<int, 4>{ 1, 3, 3, 1 }), "an array edit");
+  HV_CHECK((c == std::array<int, 4>{ 1, 3, 4, 1 }), "an array edit within the range uploads the scalars only");
 
   mesh->GetPoints()->Modified();
   scene.Render();
   c = report("after moving the points");
-  HV_CHECK(c[0] == 2 && c[2] == 3 && c[3] == 1, "a geometry change");
+  HV_CHECK(c[0] == 2 && c[2] == 4 && c[3] == 1, "a geometry change");
   return EXIT_SUCCESS;
 }
