@@ -115,6 +115,33 @@ int TestSegmentIntegration(int, char*[])
     HV_CHECK(cubicError < 0.05, "adaptive linear on the cubic: " << cubicError);
   }
 
+  // Optically thick: extinction 1e4 per unit length, constant colour, along the
+  // cubic (so pieces split at the nodes too). The colour is kappa (1 - T) exactly; one
+  // Gauss-Legendre rule over a piece of depth ~1e4 misses it by far, sub-pieces of
+  // depth <= n / 2 do not.
+  {
+    vtkNew<vtkColorTransferFunction> flat;
+    flat->AddRGBPoint(0.0, 0.6, 0.5, 0.4);
+    flat->AddRGBPoint(1.0, 0.6, 0.5, 0.4);
+    vtkNew<vtkPiecewiseFunction> dense;
+    dense->AddPoint(0.0, 0.2);
+    dense->AddPoint(1.0, 1.0);
+    vtkNew<vtkVolumeProperty> thick;
+    thick->SetColor(flat);
+    thick->SetScalarOpacity(dense);
+    thick->SetScalarOpacityUnitDistance(1e-4);
+    vtkNew<vtkLinearizedTransferFunction> thickTF;
+    thickTF->Build(thick);
+    for (int n : { 2, 4, 8 })
+    {
+      const hvn::PieceResult<double> r =
+        hvn::IntegrateSegment(c, L, thickTF->GetView(), Quadrature<double>(n, nodes, weights));
+      const double e = std::abs(r.Color.x - 0.6 * (1.0 - r.Transmittance));
+      std::cout << "extinction 1e4, n = " << n << ": colour error " << e << ", transmittance " << r.Transmittance << "\n";
+      HV_CHECK(e < 1e-4 && r.Transmittance < 1e-6, "thick medium, n = " << n << ": colour error " << e);
+    }
+  }
+
   // Zero extinction: nothing emitted, nothing absorbed.
   {
     vtkNew<vtkPiecewiseFunction> zero;
