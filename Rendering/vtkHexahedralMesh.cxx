@@ -22,6 +22,39 @@ vtkHexahedralMesh::~vtkHexahedralMesh() = default;
 namespace
 {
 // Orientation of a cell from its Jacobian at the centre, relative to its size.
+// Whether the Jacobian at some corner has the sign opposite to the centre's (the cell
+// folds over itself: a self-intersecting, twisted hexahedron). Corners where it
+// vanishes (collapsed edges of wedges, pyramids, pinched cells) do not count.
+bool IsTwisted(const double* points, const vtkIdType ids[8], signed char orientation)
+{
+  if (orientation == 0)
+  {
+    return false;
+  }
+  hvn::Vec3<double> x[8], a[8];
+  double size = 0.0;
+  for (int i = 0; i < 8; ++i)
+  {
+    const double* p = points + 3 * ids[i];
+    x[i] = hvn::Vec3<double>(p[0], p[1], p[2]);
+  }
+  for (int i = 1; i < 8; ++i)
+  {
+    size = std::max(size, glm::length(x[i] - x[0]));
+  }
+  hvn::TrilinearCoefficients(x, a);
+  for (int k = 0; k < 8; ++k)
+  {
+    const int* c = hvn::kCornerParametric[k];
+    const double det = glm::determinant(hvn::TrilinearJacobian(a, hvn::Vec3<double>(c[0], c[1], c[2])));
+    if (det * orientation < -1e-9 * size * size * size)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 signed char CellOrientation(const double* points, const vtkIdType ids[8])
 {
   hvn::Vec3<double> x[8], a[8];
@@ -132,6 +165,7 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
   this->NumberOfBoundaryFaces = 0;
   this->NumberOfInvertedCells = 0;
   this->NumberOfDegenerateCells = 0;
+  this->NumberOfTwistedCells = 0;
   this->NumberOfNonFiniteScalars = 0;
   this->Modified();
   if (!grid)
@@ -180,6 +214,7 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
     const signed char orientation = CellOrientation(this->Points.data(), ids);
     this->NumberOfInvertedCells += orientation < 0 ? 1 : 0;
     this->NumberOfDegenerateCells += orientation == 0 ? 1 : 0;
+    this->NumberOfTwistedCells += IsTwisted(this->Points.data(), ids, orientation) ? 1 : 0;
     this->CellPoints.insert(this->CellPoints.end(), ids, ids + 8);
     this->Orientation.push_back(orientation);
     this->OriginalCellIds.push_back(cellId);
@@ -190,6 +225,10 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
                                << " cells that are neither hexahedra, wedges, pyramids nor tetrahedra"
                                << " (polyhedra, quadratic or lower-dimensional cells).");
   }
+  if (this->WarnAboutSkippedCells)
+  {
+    this->WarnAboutBadCells();
+  }
   if (this->Orientation.empty())
   {
     vtkErrorMacro("Build: the grid has no hexahedron, wedge, pyramid or tetrahedron.");
@@ -197,6 +236,31 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
   }
   this->BuildAdjacency();
   return true;
+}
+
+void vtkHexahedralMesh::WarnAboutBadCells()
+{
+  const vtkIdType n = this->GetNumberOfCells();
+  if (this->NumberOfDegenerateCells > 0)
+  {
+    vtkWarningMacro(<< this->NumberOfDegenerateCells << " of " << n
+                    << " cells have no volume; they are left out (no ray enters them).");
+  }
+  // A whole mesh written left-handed is common and renders exactly; single inverted
+  // cells among right-handed ones point at a broken mesh.
+  const vtkIdType valid = n - this->NumberOfDegenerateCells;
+  if (this->NumberOfInvertedCells > 0 && this->NumberOfInvertedCells < valid)
+  {
+    vtkWarningMacro(<< this->NumberOfInvertedCells << " of " << n
+                    << " cells are written with left-handed (inverted) ordering among right-handed"
+                       " ones; each is rendered by its own orientation.");
+  }
+  if (this->NumberOfTwistedCells > 0)
+  {
+    vtkWarningMacro(<< this->NumberOfTwistedCells << " of " << n
+                    << " cells are twisted so far that they fold over themselves (the Jacobian changes"
+                       " sign); the field inside them is not well defined and their image is approximate.");
+  }
 }
 
 std::array<vtkIdType, 4> vtkHexahedralMesh::FaceKey(const vtkIdType ids[4])
@@ -350,6 +414,7 @@ void vtkHexahedralMesh::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfBoundaryFaces: " << this->NumberOfBoundaryFaces << "\n";
   os << indent << "NumberOfInvertedCells: " << this->NumberOfInvertedCells << "\n";
   os << indent << "NumberOfDegenerateCells: " << this->NumberOfDegenerateCells << "\n";
+  os << indent << "NumberOfTwistedCells: " << this->NumberOfTwistedCells << "\n";
   os << indent << "CellScalars: " << this->CellScalars << "\n";
   os << indent << "Center: " << this->Center[0] << " " << this->Center[1] << " " << this->Center[2] << "\n";
 }

@@ -37,8 +37,9 @@ public:
   /**
    * Take the hexahedra and voxels of `grid`, and its wedges, pyramids and tetrahedra
    * as collapsed hexahedra (HexahedronCorners). Cells of other types are skipped and
-   * counted (GetNumberOfSkippedCells), with one warning. Returns false, with an
-   * error, when the grid is null or has none of these cells.
+   * counted (GetNumberOfSkippedCells), with one warning; so are, one warning each,
+   * cells of zero volume, inverted cells among right-handed ones and twisted cells.
+   * Returns false, with an error, when the grid is null or has none of these cells.
    */
   bool Build(vtkUnstructuredGrid* grid);
 
@@ -51,7 +52,7 @@ public:
   bool SetScalars(vtkDataArray* array, int association, int component = -1);
 
   ///@{
-  /// Whether Build() warns about cells that are not hexahedra (default true).
+  /// Whether Build() warns about skipped, flat, inverted and twisted cells (default true).
   vtkSetMacro(WarnAboutSkippedCells, bool);
   vtkGetMacro(WarnAboutSkippedCells, bool);
   ///@}
@@ -63,6 +64,8 @@ public:
   /// Cells with negative orientation (left-handed ordering) and with zero volume.
   vtkGetMacro(NumberOfInvertedCells, vtkIdType);
   vtkGetMacro(NumberOfDegenerateCells, vtkIdType);
+  /// Cells whose Jacobian changes sign between the centre and a corner (self-intersecting).
+  vtkGetMacro(NumberOfTwistedCells, vtkIdType);
   /// Scalars that are NaN or infinite (rendered transparent).
   vtkGetMacro(NumberOfNonFiniteScalars, vtkIdType);
   const double* GetCenter() const VTK_SIZEHINT(3) { return this->Center; }
@@ -117,6 +120,7 @@ protected:
   ~vtkHexahedralMesh() override;
 
   void BuildAdjacency();
+  void WarnAboutBadCells();
 
   std::vector<double> Points;
   std::vector<vtkIdType> CellPoints;
@@ -134,6 +138,7 @@ protected:
   vtkIdType NumberOfBoundaryFaces = 0;
   vtkIdType NumberOfInvertedCells = 0;
   vtkIdType NumberOfDegenerateCells = 0;
+  vtkIdType NumberOfTwistedCells = 0;
   vtkIdType NumberOfNonFiniteScalars = 0;
   vtkIdType InputNumberOfPoints = 0;
   vtkIdType InputNumberOfCells = 0;

@@ -9,6 +9,7 @@ set(hexvolume_cxx_tests
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
   TestHexahedralRayCastMapperAccuracy.cxx
+  TestHexahedralRayCastMapperBrokenMeshes.cxx
   TestHexahedralRayCastMapperExtremes.cxx
   TestHexahedralRayCastMapperImage.cxx
   TestHexahedralRayCastMapperMixedCells.cxx
@@ -36,7 +37,7 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
   TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper
   TestHexVolumeMapper TestHexahedralRayCastMapperMixedCells
-  TestHexahedralRayCastMapperExtremes)
+  TestHexahedralRayCastMapperExtremes TestHexahedralRayCastMapperBrokenMeshes)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
