@@ -19,6 +19,7 @@
 #include <tetgen.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <deque>
 #include <sstream>
@@ -777,12 +778,29 @@ int vtkHexahedraToTetrahedra::RequestData(
     }
     ++this->NumberOfSteinerCells;
   }
+  vtkIdType nonFinite = hasHexahedra ? mesh->GetNumberOfNonFiniteCells() : 0;
   for (vtkIdType c : passThrough)
   {
     vtkIdType npts;
     const vtkIdType* pts;
     input->GetCellPoints(c, npts, pts);
+    bool finite = true;
+    for (int k = 0; k < 4; ++k)
+    {
+      double p[3];
+      inPoints->GetPoint(pts[k], p);
+      finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    }
+    if (!finite)
+    {
+      ++nonFinite; // no predicate on NaN: the exact arithmetic cannot take it
+      continue;
+    }
     emit(pts[0], pts[1], pts[2], pts[3], c);
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningMacro("Skipped " << nonFinite << " cells that use points with NaN or infinite coordinates.");
   }
 
   this->NumberOfInvertedCells = static_cast<vtkIdType>(inverted.size());

@@ -1,11 +1,17 @@
 #include "vtkHexVolumeMapper.h"
 
+#include "vtkCellData.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedraToTetrahedra.h"
 #include "vtkHexahedralRayCastMapper.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h" // For vtkHexVolumeRayCastPasses
+#include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkRegularGridRayCastMapper.h"
 #include "vtkResampleToImage.h"
 #include "vtkTetrahedralRayCastMapper.h"
@@ -13,7 +19,9 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <string>
 
 namespace
 {
@@ -29,6 +37,16 @@ public:
   vtkNew<vtkResampleToImage> Resample;
   vtkNew<vtkRegularGridRayCastMapper> Regular;
   vtkIdType InputCells = 0;
+  // The points last checked for NaN and Inf (the regular methods' resampling leaves
+  // cells that use them out without a word).
+  vtkMTimeType CheckedPointsTime = 0;
+  vtkPoints* CheckedPoints = nullptr;
+  // A multi-component array reduced to the one component (or the magnitude) the
+  // hexahedral methods render, at the nodes, before resampling.
+  vtkNew<vtkUnstructuredGrid> Reduced;
+  vtkDataArray* ReducedFrom = nullptr;
+  vtkMTimeType ReducedTime = 0;
+  int ReducedComponent = -2;
 };
 
 vtkStandardNewMacro(vtkHexVolumeMapper);
@@ -203,13 +221,72 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     int cellFlag = 0;
     vtkDataArray* array = vtkAbstractMapper::GetScalars(
       grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-    if (!array || !array->GetName())
+    if (!array)
     {
-      vtkErrorMacro("The regular-grid methods need a named scalar array"
-        << (array ? " (the selected one has no name)." : "; none was found."));
+      vtkErrorMacro(<< vtkHexVolumeRayCastPasses::NoScalarsMessage(this->ArrayAccessMode, this->ArrayName));
       return;
     }
-    impl.Resample->SetInputDataObject(grid);
+    if (!array->GetName())
+    {
+      vtkErrorMacro("The regular-grid methods need a named scalar array (the selected one has no name).");
+      return;
+    }
+    vtkPoints* points = grid->GetPoints();
+    if (points && (points != impl.CheckedPoints || points->GetMTime() != impl.CheckedPointsTime))
+    {
+      impl.CheckedPoints = points;
+      impl.CheckedPointsTime = points->GetMTime();
+      vtkIdType nonFinite = 0;
+      for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+      {
+        double p[3];
+        points->GetPoint(i, p);
+        nonFinite += std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) ? 0 : 1;
+      }
+      if (nonFinite > 0)
+      {
+        vtkWarningMacro(<< nonFinite << " points have NaN or infinite coordinates; the resampling leaves"
+                                        " the cells that use them out.");
+      }
+    }
+    vtkDataObject* resampled = grid;
+    std::string name = array->GetName();
+    const int nc = array->GetNumberOfComponents();
+    if (nc > 1)
+    {
+      if (this->ScalarComponent >= nc)
+      {
+        vtkErrorMacro("Component " << this->ScalarComponent << " of a " << nc << "-component array.");
+        return;
+      }
+      name += this->ScalarComponent < 0 ? " (magnitude)" : " (component " + std::to_string(this->ScalarComponent) + ")";
+      const vtkMTimeType time = std::max(grid->GetMTime(), array->GetMTime());
+      if (impl.ReducedFrom != array || impl.ReducedTime != time || impl.ReducedComponent != this->ScalarComponent)
+      {
+        vtkNew<vtkDoubleArray> reduced;
+        reduced->SetName(name.c_str());
+        reduced->SetNumberOfTuples(array->GetNumberOfTuples());
+        for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
+        {
+          double sum = 0.0;
+          for (int c = 0; c < nc; ++c)
+          {
+            const double x = array->GetComponent(i, c);
+            sum += x * x;
+          }
+          reduced->SetValue(i, this->ScalarComponent < 0 ? std::sqrt(sum) : array->GetComponent(i, this->ScalarComponent));
+        }
+        impl.Reduced->ShallowCopy(grid);
+        (cellFlag == 1 ? static_cast<vtkFieldData*>(impl.Reduced->GetCellData())
+                       : static_cast<vtkFieldData*>(impl.Reduced->GetPointData()))
+          ->AddArray(reduced);
+        impl.ReducedFrom = array;
+        impl.ReducedTime = time;
+        impl.ReducedComponent = this->ScalarComponent;
+      }
+      resampled = impl.Reduced;
+    }
+    impl.Resample->SetInputDataObject(resampled);
     impl.Resample->SetSamplingDimensions(this->SampleDimensions);
     impl.Resample->Update();
     vtkRegularGridRayCastMapper* m = impl.Regular;
@@ -222,9 +299,9 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         : this->Method == REGULAR_POST            ? 0.5 * h
                                                   : h);
     m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
-    m->SetScalarComponent(this->ScalarComponent);
+    m->SetScalarComponent(-1);
     m->SetScalarModeToUsePointFieldData();
-    m->SelectScalarArray(array->GetName());
+    m->SelectScalarArray(name.c_str());
     active = m;
   }
   active->Render(ren, vol);

@@ -1,5 +1,6 @@
 #include "vtkHexVolumeRayCastPasses.h"
 
+#include "vtkAbstractMapper.h" // For VTK_GET_ARRAY_BY_NAME
 #include "vtkCamera.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
@@ -391,4 +392,14 @@ void vtkHexVolumeRayCastPasses::Release()
   this->DepthSize[0] = this->DepthSize[1] = 0;
   this->FragmentCapacity = 0;
   this->Context = nullptr;
+}
+
+std::string vtkHexVolumeRayCastPasses::NoScalarsMessage(int arrayAccessMode, const char* arrayName)
+{
+  std::string message = "The input has no scalars to render";
+  if (arrayAccessMode == VTK_GET_ARRAY_BY_NAME && arrayName)
+  {
+    message += std::string(" (no array named '") + arrayName + "')";
+  }
+  return message + ".";
 }

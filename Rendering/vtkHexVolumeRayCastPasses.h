@@ -57,6 +57,10 @@ public:
     std::string BoundaryVS, BoundaryGS, BoundaryFS, ResolveVS, ResolveFS;
   };
 
+  /// The error every mapper gives when vtkAbstractMapper::GetScalars finds nothing,
+  /// naming the array asked for by name.
+  static std::string NoScalarsMessage(int arrayAccessMode, const char* arrayName);
+
   /**
    * The camera for the shaders, computed in double: centred model coordinates (model
    * coordinates minus `center`, which keeps float precision for meshes far from the

@@ -166,6 +166,7 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
   this->NumberOfInvertedCells = 0;
   this->NumberOfDegenerateCells = 0;
   this->NumberOfTwistedCells = 0;
+  this->NumberOfNonFiniteCells = 0;
   this->NumberOfNonFiniteScalars = 0;
   this->Modified();
   if (!grid)
@@ -183,20 +184,35 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
     return false;
   }
 
-  grid->GetBounds(this->Bounds);
+  // Bounds of the finite points (a NaN coordinate would make them NaN).
+  vtkPoints* points = grid->GetPoints();
+  std::vector<char> finite(static_cast<size_t>(numPoints));
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    double p[3];
+    points->GetPoint(i, p);
+    finite[i] = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    for (int c = 0; c < 3 && finite[i]; ++c)
+    {
+      lo[c] = std::min(lo[c], p[c]);
+      hi[c] = std::max(hi[c], p[c]);
+    }
+  }
   for (int c = 0; c < 3; ++c)
   {
+    this->Bounds[2 * c] = lo[c] <= hi[c] ? lo[c] : 0.0;
+    this->Bounds[2 * c + 1] = lo[c] <= hi[c] ? hi[c] : 0.0;
     this->Center[c] = 0.5 * (this->Bounds[2 * c] + this->Bounds[2 * c + 1]);
   }
   this->Points.resize(3 * static_cast<size_t>(numPoints));
-  vtkPoints* points = grid->GetPoints();
   for (vtkIdType i = 0; i < numPoints; ++i)
   {
     double p[3];
     points->GetPoint(i, p);
     for (int c = 0; c < 3; ++c)
     {
-      this->Points[3 * i + c] = p[c] - this->Center[c];
+      this->Points[3 * i + c] = finite[i] ? p[c] - this->Center[c] : 0.0;
     }
   }
 
@@ -209,6 +225,11 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
     if (!vtkHexahedralMesh::HexahedronCorners(grid->GetCellType(cellId), npts, pts, ids))
     {
       ++this->NumberOfSkippedCells;
+      continue;
+    }
+    if (!std::all_of(ids, ids + 8, [&finite](vtkIdType id) { return finite[id] != 0; }))
+    {
+      ++this->NumberOfNonFiniteCells;
       continue;
     }
     const signed char orientation = CellOrientation(this->Points.data(), ids);
@@ -225,13 +246,21 @@ bool vtkHexahedralMesh::Build(vtkUnstructuredGrid* grid)
                                << " cells that are neither hexahedra, wedges, pyramids nor tetrahedra"
                                << " (polyhedra, quadratic or lower-dimensional cells).");
   }
+  if (this->NumberOfNonFiniteCells > 0 && this->WarnAboutSkippedCells)
+  {
+    vtkWarningMacro("Skipped " << this->NumberOfNonFiniteCells << " of " << numCells
+                               << " cells that use points with NaN or infinite coordinates.");
+  }
   if (this->WarnAboutSkippedCells)
   {
     this->WarnAboutBadCells();
   }
   if (this->Orientation.empty())
   {
-    vtkErrorMacro("Build: the grid has no hexahedron, wedge, pyramid or tetrahedron.");
+    vtkErrorMacro("Build: the grid has no hexahedron, wedge, pyramid or tetrahedron"
+      << (this->NumberOfNonFiniteCells > 0 ? " with finite coordinates" : "") << " (" << numCells
+      << " cells: " << this->NumberOfSkippedCells << " of other types, " << this->NumberOfNonFiniteCells
+      << " with NaN or infinite points).");
     return false;
   }
   this->BuildAdjacency();

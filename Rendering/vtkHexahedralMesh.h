@@ -66,6 +66,8 @@ public:
   vtkGetMacro(NumberOfDegenerateCells, vtkIdType);
   /// Cells whose Jacobian changes sign between the centre and a corner (self-intersecting).
   vtkGetMacro(NumberOfTwistedCells, vtkIdType);
+  /// Cells left out because a point has a NaN or infinite coordinate (one warning).
+  vtkGetMacro(NumberOfNonFiniteCells, vtkIdType);
   /// Scalars that are NaN or infinite (rendered transparent).
   vtkGetMacro(NumberOfNonFiniteScalars, vtkIdType);
   const double* GetCenter() const VTK_SIZEHINT(3) { return this->Center; }
@@ -139,6 +141,7 @@ protected:
   vtkIdType NumberOfInvertedCells = 0;
   vtkIdType NumberOfDegenerateCells = 0;
   vtkIdType NumberOfTwistedCells = 0;
+  vtkIdType NumberOfNonFiniteCells = 0;
   vtkIdType NumberOfNonFiniteScalars = 0;
   vtkIdType InputNumberOfPoints = 0;
   vtkIdType InputNumberOfCells = 0;

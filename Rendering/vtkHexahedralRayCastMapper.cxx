@@ -242,11 +242,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!array)
   {
-    vtkErrorMacro("The input has no scalars to render"
-      << (this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME && this->ArrayName
-             ? std::string(" (no array named '") + this->ArrayName + "')"
-             : std::string())
-      << ".");
+    vtkErrorMacro(<< vtkHexVolumeRayCastPasses::NoScalarsMessage(this->ArrayAccessMode, this->ArrayName));
     return;
   }
   const int association =

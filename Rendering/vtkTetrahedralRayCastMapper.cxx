@@ -346,7 +346,7 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!array)
   {
-    vtkErrorMacro("The input has no scalars to render.");
+    vtkErrorMacro(<< vtkHexVolumeRayCastPasses::NoScalarsMessage(this->ArrayAccessMode, this->ArrayName));
     return;
   }
   const int association =

@@ -19,6 +19,7 @@ set(hexvolume_cxx_tests
   TestHexahedralRayCastMapperWindows.cxx
   TestHexahedralTestMeshSource.cxx
   TestHexVolumeMapper.cxx
+  TestHexVolumeMapperBadInput.cxx
   TestImageComparison.cxx
   TestLinearizedTransferFunction.cxx
   TestPartialPreIntegration.cxx
@@ -37,7 +38,7 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
   TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper
   TestHexVolumeMapper TestHexahedralRayCastMapperMixedCells
-  TestHexahedralRayCastMapperExtremes TestHexahedralRayCastMapperBrokenMeshes)
+  TestHexahedralRayCastMapperExtremes TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)

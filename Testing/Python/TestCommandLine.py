@@ -77,9 +77,11 @@ cases = [
     ("unknown option", ["--frobnicate"]),
     ("missing transfer-function file", ["--tf", "/nonexistent/tf.txt"]),
 ]
-for name in sorted(os.listdir(bad)):
-    if name != "README.md":
-        cases.append(("corpus " + name, [os.path.join(bad, name)]))
+for folder in (bad, os.path.join(bad, "unrenderable")):
+    for name in sorted(os.listdir(folder)):
+        path = os.path.join(folder, name)
+        if name != "README.md" and not os.path.isdir(path):
+            cases.append(("corpus " + name, [path]))
 for label, args in cases:
     rc, stdout, stderr = run(*args, "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
     lines = [l for l in stderr.splitlines() if l.strip()]

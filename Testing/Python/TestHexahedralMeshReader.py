@@ -38,8 +38,9 @@ for path, cells, array in expected:
 
 
 # Bad input: the request fails (VTK prints the errors) and the output is empty.
+# (unrenderable/ holds files that read fine and are refused by the renderers.)
 for name in sorted(os.listdir(bad)) + ["does-not-exist.vtu"]:
-    if name == "README.md":
+    if name == "README.md" or os.path.isdir(os.path.join(bad, name)):
         continue
     reader = hexvolume.vtkHexahedralMeshReader()
     reader.SetFileName(os.path.join(bad, name))
