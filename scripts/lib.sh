@@ -66,6 +66,25 @@ hexvolume_build() {
   hexvolume_log "build done in $((SECONDS - start)) s"
 }
 
+# Configure (first time only) and build build/sanitize: the VTK tree with
+# AddressSanitizer and UndefinedBehaviorSanitizer (scripts/test --sanitize).
+hexvolume_build_sanitized() {
+  local dir="$HEXVOLUME_BUILD/sanitize"
+  local sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+  if [ ! -f "$dir/build.ninja" ]; then
+    hexvolume_log "configure build/sanitize"
+    cmake -S "$HEXVOLUME_ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DPython3_EXECUTABLE=/usr/bin/python3 -DHDF5_PREFER_PARALLEL=ON -DHEXVOLUME_ENV_DIR="$dir" \
+      -DCMAKE_C_FLAGS="$sanitize" -DCMAKE_CXX_FLAGS="$sanitize" \
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+      -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+      -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" \
+      -DVTK_DIR=/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk
+  fi
+  hexvolume_log "build build/sanitize"
+  cmake --build "$dir"
+}
+
 # Run a command with a private Xvfb server (Mesa llvmpipe renders there), so that
 # tests see the same X visual on every machine.
 hexvolume_with_display() {

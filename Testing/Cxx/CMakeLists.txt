@@ -8,6 +8,7 @@ set(hexvolume_cxx_tests
   TestHexahedraToTetrahedra.cxx
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
+  TestGraphicsResources.cxx
   TestHexahedralRayCastMapperAccuracy.cxx
   TestHexahedralRayCastMapperBrokenMeshes.cxx
   TestHexahedralRayCastMapperExtremes.cxx
@@ -38,7 +39,8 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperWatertight TestHexahedralRayCastMapperScenes TestHexahedralRayCastMapperWindows
   TestHexahedralRayCastMapperUploads TestTetrahedralRayCastMapper TestRegularGridRayCastMapper
   TestHexVolumeMapper TestHexahedralRayCastMapperMixedCells
-  TestHexahedralRayCastMapperExtremes TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput)
+  TestHexahedralRayCastMapperExtremes TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput
+  TestGraphicsResources)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
@@ -47,7 +49,7 @@ target_link_libraries(HexVolumeCxxTests PRIVATE
   HexVolume::HexVolume
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
   VTK::FiltersGeometry VTK::FiltersSources VTK::InteractionStyle VTK::RenderingCore VTK::RenderingVolume
-  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::FiltersCore VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::opengl VTK::FiltersCore VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
 target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS HexVolumeCxxTests
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)

@@ -15,11 +15,30 @@
 #include "vtkVolume.h"
 #include "vtkPNGWriter.h"
 #include "vtkWindowToImageFilter.h"
+#include "vtk_glew.h"
 
+#include <cstdlib>
 #include <string>
 
 namespace hvtest
 {
+/// The GL errors raised since the last call (the mappers' own checks are compiled out
+/// of release builds): printed; the test process exits with failure if there was one.
+inline void ExitOnGLError(vtkRenderWindow* window, const char* when)
+{
+  window->MakeCurrent();
+  int count = 0;
+  for (GLenum e = glGetError(); e != GL_NO_ERROR && count < 16; e = glGetError())
+  {
+    std::cerr << "GL error 0x" << std::hex << e << std::dec << " after " << when << "\n";
+    ++count;
+  }
+  if (count > 0)
+  {
+    std::exit(EXIT_FAILURE);
+  }
+}
+
 /// A window with one renderer showing one volume rendered by the hexahedral mapper.
 struct MapperScene
 {
@@ -41,10 +60,11 @@ struct MapperScene
 
   vtkCamera* Camera() { return this->Renderer->GetActiveCamera(); }
 
-  /// Render and read the back buffer as 8-bit RGB.
+  /// Render and read the back buffer as 8-bit RGB. A GL error ends the test (failed).
   vtkSmartPointer<vtkImageData> Render()
   {
     this->Window->Render();
+    ExitOnGLError(this->Window, "a render");
     vtkNew<vtkWindowToImageFilter> grab;
     grab->SetInput(this->Window);
     grab->SetInputBufferTypeToRGB();

@@ -352,6 +352,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
       {
         mapper->SetInputData(twins[inverted]);
         window->Render();
+        hvtest::ExitOnGLError(window, "a render");
         vtkNew<vtkWindowToImageFilter> grab;
         grab->SetInput(window);
         grab->SetInputBufferTypeToRGB();

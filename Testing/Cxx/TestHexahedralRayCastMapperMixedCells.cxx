@@ -268,6 +268,7 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
   vtkCamera* camera = renderer->GetActiveCamera();
   auto grab = [&]() {
     window->Render();
+    hvtest::ExitOnGLError(window, "a render");
     vtkNew<vtkWindowToImageFilter> filter;
     filter->SetInput(window);
     filter->SetInputBufferTypeToRGB();
