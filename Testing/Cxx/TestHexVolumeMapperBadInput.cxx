@@ -6,7 +6,7 @@
 //   renders;
 // - a three-component array: the magnitude (ScalarComponent -1, the default) renders
 //   like a one-component array of the magnitudes, component 1 like that component
-//   alone (max 2/255).
+//   alone (max 2/255); component 5 is refused with an error.
 #include "HexVolumeMapperTestUtilities.h"
 
 #include "vtkDoubleArray.h"
@@ -197,6 +197,10 @@ int TestHexVolumeMapperBadInput(int, char*[])
     HV_CHECK(LitPixels(mRef) > litGood / 2 && LitPixels(cRef) > litGood / 4, name << ": nothing drawn");
     HV_CHECK(em.Maximum <= 2.0 && ec.Maximum <= 2.0,
       name << ": magnitude differs by " << em.Maximum << ", component by " << ec.Maximum);
+    output->Reset();
+    const vtkIdType beyond = LitPixels(render("v", 5));
+    std::cout << name << ", component 5 of 3: " << output->Errors << " errors, " << beyond << " pixels drawn\n";
+    HV_CHECK(output->Errors >= 1 && beyond == 0, name << ": component 5 of a 3-component array was not refused");
   }
   return EXIT_SUCCESS;
 }
