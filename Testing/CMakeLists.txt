@@ -18,6 +18,9 @@ if (NOT HEXVOLUME_BUILD_PARAVIEW_PLUGIN)
       --build-options
         "-DHexVolume_DIR=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/HexVolume"
         "-DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}"
+        # The same flags as this tree (a sanitized build needs its runtime linked in).
+        "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+        "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
       --test-command consumer)
   set_tests_properties(HexVolume::ConsumerProject PROPERTIES
     LABELS "HexVolume;cxx"
