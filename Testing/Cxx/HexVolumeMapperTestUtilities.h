@@ -39,6 +39,35 @@ inline void ExitOnGLError(vtkRenderWindow* window, const char* when)
   }
 }
 
+/// The back buffer of the last render as 8-bit RGB (or its depth, as [0, 1] floats).
+inline vtkSmartPointer<vtkImageData> GrabRGB(vtkRenderWindow* window, bool depth = false)
+{
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  if (depth)
+  {
+    grab->SetInputBufferTypeToZBuffer();
+  }
+  else
+  {
+    grab->SetInputBufferTypeToRGB();
+  }
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();
+  grab->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(grab->GetOutput());
+  return image;
+}
+
+/// Render, fail on a GL error, and grab the back buffer as 8-bit RGB.
+inline vtkSmartPointer<vtkImageData> RenderRGB(vtkRenderWindow* window)
+{
+  window->Render();
+  ExitOnGLError(window, "a render");
+  return GrabRGB(window);
+}
+
 /// A window with one renderer showing one volume rendered by the hexahedral mapper.
 struct MapperScene
 {
@@ -61,34 +90,10 @@ struct MapperScene
   vtkCamera* Camera() { return this->Renderer->GetActiveCamera(); }
 
   /// Render and read the back buffer as 8-bit RGB. A GL error ends the test (failed).
-  vtkSmartPointer<vtkImageData> Render()
-  {
-    this->Window->Render();
-    ExitOnGLError(this->Window, "a render");
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(this->Window);
-    grab->SetInputBufferTypeToRGB();
-    grab->ReadFrontBufferOff();
-    grab->ShouldRerenderOff();
-    grab->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(grab->GetOutput());
-    return image;
-  }
+  vtkSmartPointer<vtkImageData> Render() { return RenderRGB(this->Window); }
 
   /// The depth buffer of the last render, as [0, 1] floats.
-  vtkSmartPointer<vtkImageData> Depth()
-  {
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(this->Window);
-    grab->SetInputBufferTypeToZBuffer();
-    grab->ReadFrontBufferOff();
-    grab->ShouldRerenderOff();
-    grab->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(grab->GetOutput());
-    return image;
-  }
+  vtkSmartPointer<vtkImageData> Depth() { return GrabRGB(this->Window, true); }
 };
 
 /// The reference image of the same view over a background, as 8-bit RGB.

@@ -6,6 +6,7 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkHexVolumeImageComparison.h"
 #include "vtkHexahedralTestMeshSource.h"
 #include "vtkDataArray.h"
@@ -24,6 +25,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <string>
 #include <vector>
 
 namespace hvtest
@@ -39,6 +41,41 @@ namespace hvtest
       return EXIT_FAILURE;                                                                         \
     }                                                                                              \
   } while (false)
+
+/// Run a check returning EXIT_SUCCESS or EXIT_FAILURE; on failure the test returns 1.
+#define HV_RUN(call)                                                                               \
+  do                                                                                               \
+  {                                                                                                \
+    if ((call) != EXIT_SUCCESS)                                                                    \
+    {                                                                                              \
+      return EXIT_FAILURE;                                                                         \
+    }                                                                                              \
+  } while (false)
+
+/// Collects the warnings an object raises (AddObserver(vtkCommand::WarningEvent, ...)).
+class WarningCounter : public vtkCommand
+{
+public:
+  static WarningCounter* New() { return new WarningCounter; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    this->Messages.push_back(static_cast<const char*>(data));
+  }
+  int Count() const { return static_cast<int>(this->Messages.size()); }
+  std::string Last() const { return this->Messages.empty() ? std::string() : this->Messages.back(); }
+  bool Has(const std::string& text) const
+  {
+    for (const std::string& m : this->Messages)
+    {
+      if (m.find(text) != std::string::npos)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+  std::vector<std::string> Messages;
+};
 
 using V3 = std::array<double, 3>;
 

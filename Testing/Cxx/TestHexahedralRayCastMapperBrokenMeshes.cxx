@@ -11,7 +11,6 @@
 //    pixels (none in practice), and outside its footprint the reference's image.
 #include "HexVolumeMapperTestUtilities.h"
 
-#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
 #include "vtkHexVolumeNumerics.h"
 #include "vtkHexahedralMesh.h"
@@ -23,25 +22,6 @@
 
 namespace
 {
-class WarningCounter : public vtkCommand
-{
-public:
-  static WarningCounter* New() { return new WarningCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override { this->Messages.push_back(static_cast<const char*>(data)); }
-  bool Has(const std::string& text) const
-  {
-    for (const std::string& m : this->Messages)
-    {
-      if (m.find(text) != std::string::npos)
-      {
-        return true;
-      }
-    }
-    return false;
-  }
-  std::vector<std::string> Messages;
-};
-
 double Linear(const double x[3])
 {
   return (x[0] + 0.5 * x[1] + 0.25 * x[2]) / 1.75;
@@ -142,11 +122,6 @@ int Check(const std::string& name, const hvtest::ImageErrors& e, double rmse, do
   return EXIT_SUCCESS;
 }
 
-#define HV_RUN(call)                                                                               \
-  if ((call) != EXIT_SUCCESS)                                                                      \
-  {                                                                                                \
-    return EXIT_FAILURE;                                                                           \
-  }
 }
 
 int TestHexahedralRayCastMapperBrokenMeshes(int, char*[])
@@ -234,7 +209,7 @@ int TestHexahedralRayCastMapperBrokenMeshes(int, char*[])
       g->InsertNextCell(VTK_HEXAHEDRON, 8, ids);
     }
     vtkNew<vtkHexahedralMesh> mesh;
-    vtkNew<WarningCounter> warnings;
+    vtkNew<hvtest::WarningCounter> warnings;
     mesh->AddObserver(vtkCommand::WarningEvent, warnings);
     HV_CHECK(mesh->Build(broken), "the broken mesh was refused");
     for (const std::string& m : warnings->Messages)

@@ -15,7 +15,6 @@
 //   every method (vtkHexVolumeMapper), to the last bit.
 #include "HexVolumeMapperTestUtilities.h"
 
-#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
 #include "vtkHexVolumeMapper.h"
 #include "vtkHexahedralMesh.h"
@@ -80,19 +79,6 @@ std::vector<double> Uniform(int cells, double lo, double hi)
   return v;
 }
 
-class WarningCounter : public vtkCommand
-{
-public:
-  static WarningCounter* New() { return new WarningCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Last = static_cast<const char*>(data);
-  }
-  int Count = 0;
-  std::string Last;
-};
-
 struct Extremes
 {
   int Size = 64;
@@ -147,11 +133,6 @@ struct Extremes
   }
 };
 
-#define HV_RUN(call)                                                                               \
-  if ((call) != EXIT_SUCCESS)                                                                      \
-  {                                                                                                \
-    return EXIT_FAILURE;                                                                           \
-  }
 }
 
 int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
@@ -309,13 +290,12 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     HV_RUN(t.Check("NaN and Inf scalars", holes, 0.5, 2.0));
     // The warning comes from the preparation every renderer shares.
     vtkNew<vtkHexahedralMesh> mesh;
-    vtkNew<WarningCounter> warnings;
+    vtkNew<hvtest::WarningCounter> warnings;
     mesh->AddObserver(vtkCommand::WarningEvent, warnings);
     HV_CHECK(mesh->Build(holes) && mesh->SetScalars(s, vtkDataObject::FIELD_ASSOCIATION_POINTS),
       "the mesh with NaN scalars was refused");
-    HV_CHECK(warnings->Count == 1 && warnings->Last.find("3 scalars") != std::string::npos &&
-        mesh->GetNumberOfNonFiniteScalars() == 3,
-      "no single warning naming the 3 non-finite scalars: " << warnings->Last);
+    HV_CHECK(warnings->Count() == 1 && warnings->Has("3 scalars") && mesh->GetNumberOfNonFiniteScalars() == 3,
+      "no single warning naming the 3 non-finite scalars: " << warnings->Last());
   }
 
   // 8. Left-handed ordering: the same image in every method, to the last bit.
@@ -351,16 +331,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
       for (int inverted = 0; inverted < 2; ++inverted)
       {
         mapper->SetInputData(twins[inverted]);
-        window->Render();
-        hvtest::ExitOnGLError(window, "a render");
-        vtkNew<vtkWindowToImageFilter> grab;
-        grab->SetInput(window);
-        grab->SetInputBufferTypeToRGB();
-        grab->ReadFrontBufferOff();
-        grab->ShouldRerenderOff();
-        grab->Update();
-        images[inverted] = vtkSmartPointer<vtkImageData>::New();
-        images[inverted]->DeepCopy(grab->GetOutput());
+        images[inverted] = hvtest::RenderRGB(window);
       }
       const hvtest::ImageErrors e = hvtest::Compare8Bit(images[0], images[1]);
       std::cout << "left-handed twin, " << vtkHexVolumeMapper::GetMethodName(method) << ": max " << e.Maximum

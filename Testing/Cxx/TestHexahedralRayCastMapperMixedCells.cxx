@@ -21,7 +21,6 @@
 #include "vtkHexahedraToTetrahedra.h"
 #include "vtkHexahedralMesh.h"
 #include "vtkPoints.h"
-#include "vtkCommand.h"
 #include "vtkTetra.h"
 
 #include <cstdlib>
@@ -161,20 +160,6 @@ struct MixedBox
   }
 };
 
-// Counts warnings and keeps the last one.
-class WarningCounter : public vtkCommand
-{
-public:
-  static WarningCounter* New() { return new WarningCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Last = static_cast<const char*>(data);
-  }
-  int Count = 0;
-  std::string Last;
-};
-
 int CheckImages(const char* name, const hvtest::ImageErrors& e, double rmse, double maximum)
 {
   std::cout << name << ": RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255\n";
@@ -203,7 +188,7 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
 
   // 1. The mesh as the renderers see it.
   vtkNew<vtkHexahedralMesh> mesh;
-  vtkNew<WarningCounter> warnings;
+  vtkNew<hvtest::WarningCounter> warnings;
   mesh->AddObserver(vtkCommand::WarningEvent, warnings);
   HV_CHECK(mesh->Build(box.Mixed), "Build failed");
   std::cout << "cells " << mesh->GetNumberOfCells() << ", skipped " << mesh->GetNumberOfSkippedCells()
@@ -211,8 +196,8 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
             << mesh->GetNumberOfInvertedCells() << ", degenerate " << mesh->GetNumberOfDegenerateCells() << "\n";
   HV_CHECK(mesh->GetNumberOfCells() == 10 && mesh->GetNumberOfSkippedCells() == 1,
     "kept " << mesh->GetNumberOfCells() << " cells, skipped " << mesh->GetNumberOfSkippedCells());
-  HV_CHECK(warnings->Count == 1 && warnings->Last.find("Skipped 1 of 11") != std::string::npos,
-    "expected one warning counting the skipped cell, got " << warnings->Count << ": " << warnings->Last);
+  HV_CHECK(warnings->Count() == 1 && warnings->Has("Skipped 1 of 11"),
+    "expected one warning counting the skipped cell, got " << warnings->Count() << ": " << warnings->Last());
   HV_CHECK(mesh->GetNumberOfBoundaryFaces() == 17, "boundary faces " << mesh->GetNumberOfBoundaryFaces());
   HV_CHECK(mesh->GetNumberOfInvertedCells() == 0 && mesh->GetNumberOfDegenerateCells() == 0,
     "inverted " << mesh->GetNumberOfInvertedCells() << ", degenerate " << mesh->GetNumberOfDegenerateCells());
@@ -266,19 +251,7 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
   double bounds[6];
   box.Mixed->GetBounds(bounds);
   vtkCamera* camera = renderer->GetActiveCamera();
-  auto grab = [&]() {
-    window->Render();
-    hvtest::ExitOnGLError(window, "a render");
-    vtkNew<vtkWindowToImageFilter> filter;
-    filter->SetInput(window);
-    filter->SetInputBufferTypeToRGB();
-    filter->ReadFrontBufferOff();
-    filter->ShouldRerenderOff();
-    filter->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(filter->GetOutput());
-    return image;
-  };
+  auto grab = [&]() { return hvtest::RenderRGB(window); };
   const double views[3][2] = { { 30.0, 25.0 }, { 160.0, -35.0 }, { 75.0, 60.0 } };
   for (const auto& view : views)
   {

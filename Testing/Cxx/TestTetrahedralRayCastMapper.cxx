@@ -36,19 +36,7 @@ struct TetScene
     this->Volume->SetProperty(this->Property);
     this->Renderer->AddVolume(this->Volume);
   }
-  vtkSmartPointer<vtkImageData> Render()
-  {
-    this->Window->Render();
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(this->Window);
-    grab->SetInputBufferTypeToRGB();
-    grab->ReadFrontBufferOff();
-    grab->ShouldRerenderOff();
-    grab->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(grab->GetOutput());
-    return image;
-  }
+  vtkSmartPointer<vtkImageData> Render() { return hvtest::RenderRGB(this->Window); }
 };
 
 vtkSmartPointer<vtkUnstructuredGrid> Split(vtkUnstructuredGrid* hexes, int mode)
