@@ -138,6 +138,7 @@ bool InsideCell(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1)
 
 // Walk and integrate from (cell, entryFace, t0, p0) until the ray leaves the mesh,
 // reaches tMax or becomes opaque. Returns the ray parameter where it stopped.
+const int kMaxStalledSteps = 64;
 uint CellSegments = 0u; // cells this pixel's ray crossed, summed into Counters[4] once
 
 float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, float worldLength,
@@ -147,13 +148,26 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
   // cells can be handed round the edge at one t; after a few such steps only crossings
   // beyond t0 count, which one cell round the edge (the one the ray enters) has.
   int stalled = 0;
+  vec2 entryUV = vec2(0.0); // where the walk entered the current cell, on entryFace
   for (int step = 0; step < MaxSteps; ++step)
   {
     ++CellSegments;
     Cell c = LoadCell(cell);
+    if (step > 0)
+    {
+      // The shared face in canonical order gives the same (u, v) from both sides.
+      p0 = FaceParametric(CellFace(c, entryFace), entryUV);
+    }
     vec3 exitHit;
     Face exitFace;
     int face = -1;
+    if (stalled > kMaxStalledSteps)
+    {
+      // Handed round an edge or a vertex without end: give this walk up (counted as
+      // lost) rather than spend MaxSteps on it; the next entry continues the ray.
+      atomicAdd(Counters[1], 1u);
+      return t0;
+    }
     if (stalled > 4)
     {
       face = NextCrossing(c, entryFace, o, d, t0, true, true, exitHit, exitFace);
@@ -200,12 +214,10 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
     {
       return t1; // left the mesh
     }
-    uint next = uint(neighbor) >> 3;
     entryFace = neighbor & 7;
-    // The shared face in canonical order gives the same (u, v) from both sides.
-    p0 = FaceParametric(CellFace(LoadCell(next), entryFace), exitHit.yz);
+    entryUV = exitHit.yz;
     stalled = t1 <= t0 + CrossingTolerance ? stalled + 1 : 0;
-    cell = next;
+    cell = uint(neighbor) >> 3;
     t0 = t1;
   }
   atomicAdd(Counters[3], 1u);
