@@ -1,7 +1,8 @@
 // The quadrature method at the ends of the parameter ranges, each case against the
-// reference renderer of the same view (64x64, order 8): no NaN pixel, no lost ray, and
-// within the bounds printed per case (RMSE and maximum in 1/255).
-// - extinction from 1e-4 to 1e4 per unit length, with an alpha = 1 node;
+// reference renderer of the same view (64x64, order 8): no NaN pixel, no lost ray,
+// every pixel within 1/255 (RMSE within 0.5/255).
+// - extinction from 1e-4 to 1e4 per unit length, with an alpha = 1 node (the low ones
+//   also in meshes large enough to show them);
 // - the mesh offset by 1e6 and 1e9 from the origin (against the image at the origin);
 // - cells 1e-6 of the mesh size next to cells of size 1;
 // - scalar ranges of width 1e-6 and 1e12;
@@ -148,8 +149,31 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
   for (double tau : { 1e-4, 1e-2, 1.0, 1e2, 1e4 })
   {
     t.TransferFunction(base, 1.0 / tau);
-    HV_RUN(t.Check("extinction " + std::to_string(tau), base, 0.5, 2.0));
+    HV_RUN(t.Check("extinction " + std::to_string(tau), base, 0.5, 1.0));
   }
+  // Low extinction in a mesh large enough to show it (cells of size 2500 and 25).
+  for (double tau : { 1e-4, 1e-2 })
+  {
+    std::vector<double> big = u;
+    for (double& x : big)
+    {
+      x /= tau;
+    }
+    vtkSmartPointer<vtkUnstructuredGrid> large =
+      Grid(big, big, big, [tau](double x, double y, double z) { return Wavy(x * tau, y * tau, z * tau); });
+    t.Aim(large, 30.0, 20.0);
+    t.TransferFunction(large, 1.0 / tau);
+    HV_RUN(t.Check("extinction " + std::to_string(tau) + ", mesh size " + std::to_string(1.0 / tau), large, 0.5, 1.0));
+    vtkSmartPointer<vtkImageData> image = hvtest::GrabRGB(t.Scene.Window);
+    const unsigned char* px = static_cast<unsigned char*>(image->GetScalarPointer());
+    vtkIdType bright = 0;
+    for (vtkIdType p = 0; p < image->GetNumberOfPoints(); ++p)
+    {
+      bright += std::max(px[3 * p], std::max(px[3 * p + 1], px[3 * p + 2])) > 40 ? 1 : 0;
+    }
+    HV_CHECK(bright > image->GetNumberOfPoints() / 5, "the low-extinction view is too dark to compare (" << bright << ")");
+  }
+  t.Aim(base, 30.0, 20.0);
   t.TransferFunction(base, 0.3);
 
   // 2. Far from the origin: the same image as at the origin (reference there).
@@ -162,8 +186,8 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
       const double offset[3] = { shift, -0.5 * shift, 0.25 * shift };
       vtkSmartPointer<vtkUnstructuredGrid> far = Grid(u, u, u, Wavy, offset);
       t.Aim(far, 40.0, 30.0);
-      HV_RUN(t.Check("reference offset " + std::to_string(shift), far, 0.5, 2.0, atOrigin));
-      HV_RUN(t.Check("offset " + std::to_string(shift), far, 0.5, 2.0));
+      HV_RUN(t.Check("reference offset " + std::to_string(shift), far, 0.5, 1.0, atOrigin));
+      HV_RUN(t.Check("offset " + std::to_string(shift), far, 0.5, 1.0));
     }
   }
 
@@ -175,7 +199,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     for (double azimuth : { 30.0, 95.0 })
     {
       t.Aim(thin, azimuth, 20.0);
-      HV_RUN(t.Check("tiny cells, azimuth " + std::to_string(azimuth), thin, 0.5, 2.0));
+      HV_RUN(t.Check("tiny cells, azimuth " + std::to_string(azimuth), thin, 0.5, 1.0));
     }
   }
 
@@ -186,7 +210,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     vtkSmartPointer<vtkUnstructuredGrid> scaled =
       Grid(u, u, u, [width](double x, double y, double z) { return 1.0 + width * Wavy(x, y, z); });
     t.TransferFunction(scaled, 0.3);
-    HV_RUN(t.Check("scalar range width " + std::to_string(width), scaled, 0.5, 2.0));
+    HV_RUN(t.Check("scalar range width " + std::to_string(width), scaled, 0.5, 1.0));
   }
   t.TransferFunction(base, 0.3);
 
@@ -200,7 +224,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     step->AddPoint(0.5, 0.9);
     step->AddPoint(1.0, 0.9);
     property->SetScalarOpacity(step);
-    HV_RUN(t.Check("opacity step", base, 0.5, 2.0));
+    HV_RUN(t.Check("opacity step", base, 0.5, 1.0));
 
     vtkNew<vtkPiecewiseFunction> single;
     single->AddPoint(0.4, 0.7);
@@ -208,7 +232,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     singleColor->AddRGBPoint(0.6, 0.9, 0.5, 0.2);
     property->SetScalarOpacity(single);
     property->SetColor(singleColor);
-    HV_RUN(t.Check("single nodes", base, 0.5, 2.0));
+    HV_RUN(t.Check("single nodes", base, 0.5, 1.0));
 
     vtkNew<vtkPiecewiseFunction> opaque;
     opaque->AddPoint(0.0, 1.0);
@@ -216,7 +240,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     property->SetScalarOpacity(opaque);
     t.TransferFunction(base, 0.3);
     property->SetScalarOpacity(opaque);
-    HV_RUN(t.Check("opacity 1 everywhere", base, 0.5, 2.0));
+    HV_RUN(t.Check("opacity 1 everywhere", base, 0.5, 1.0));
 
     vtkNew<vtkPiecewiseFunction> zero;
     zero->AddPoint(0.0, 0.0);
@@ -262,7 +286,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
       camera->SetClippingRange(1.0, 5.0);
       HV_RUN(a.Check("aligned view " + std::to_string(int(dir[0])) + std::to_string(int(dir[1])) +
           std::to_string(int(dir[2])),
-        aligned, 0.5, 2.0));
+        aligned, 0.5, 1.0));
     }
     // The camera on a boundary face and on an inner face (x = 0), perspective.
     camera->ParallelProjectionOff();
@@ -273,7 +297,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
       camera->SetFocalPoint(x + 1.0, 0.2, 0.1);
       camera->SetViewUp(0, 0, 1);
       camera->SetClippingRange(1e-3, 3.0);
-      HV_RUN(a.Check("camera on the face x = " + std::to_string(x), aligned, 0.5, 2.0));
+      HV_RUN(a.Check("camera on the face x = " + std::to_string(x), aligned, 0.5, 1.0));
     }
   }
 
@@ -287,7 +311,7 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     s->SetComponent(93, 0, -std::numeric_limits<double>::infinity());
     s->Modified();
     t.Aim(holes, 30.0, 20.0);
-    HV_RUN(t.Check("NaN and Inf scalars", holes, 0.5, 2.0));
+    HV_RUN(t.Check("NaN and Inf scalars", holes, 0.5, 1.0));
     // The warning comes from the preparation every renderer shares.
     vtkNew<vtkHexahedralMesh> mesh;
     vtkNew<hvtest::WarningCounter> warnings;
