@@ -198,6 +198,7 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                                        : vtkHexahedralRayCastMapper::ADAPTIVE_LINEAR);
     m->SetQuadratureOrder(this->QuadratureOrder);
     m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
+    m->SetMaximumBufferSize(this->MaximumBufferSize);
     m->SetScalarComponent(this->ScalarComponent);
     selectScalars(m);
     active = m;
@@ -211,6 +212,7 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkTetrahedralRayCastMapper* m = impl.Tetrahedral;
     m->SetInputData(impl.Split->GetOutput());
     m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
+    m->SetMaximumBufferSize(this->MaximumBufferSize);
     m->SetScalarComponent(this->ScalarComponent);
     selectScalars(m);
     active = m;
@@ -324,5 +326,6 @@ void vtkHexVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << this->SampleDimensions[2] << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
+  os << indent << "MaximumBufferSize: " << this->MaximumBufferSize << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
 }

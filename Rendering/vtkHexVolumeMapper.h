@@ -88,6 +88,13 @@ public:
   ///@}
 
   ///@{
+  /// Largest GPU buffer the hexahedral and tetrahedral methods may give the mesh, in
+  /// bytes (default 0: OpenGL's own limit); a mesh that needs more is refused.
+  vtkSetClampMacro(MaximumBufferSize, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(MaximumBufferSize, vtkIdType);
+  ///@}
+
+  ///@{
   /// Component of a multi-component array; -1 (default) takes the magnitude.
   vtkSetClampMacro(ScalarComponent, int, -1, 1023);
   vtkGetMacro(ScalarComponent, int);
@@ -125,6 +132,7 @@ protected:
   int SampleDimensions[3] = { 128, 128, 128 };
   double SampleDistance = 0.0;
   double EarlyRayTerminationOpacity = 0.999;
+  vtkIdType MaximumBufferSize = 0;
   int ScalarComponent = -1;
   double LastRenderTime = 0.0;
 

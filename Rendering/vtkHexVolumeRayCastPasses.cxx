@@ -403,3 +403,19 @@ std::string vtkHexVolumeRayCastPasses::NoScalarsMessage(int arrayAccessMode, con
   }
   return message + ".";
 }
+
+bool vtkHexVolumeRayCastPasses::FitsStorageBlock(size_t bytes, long long cap, long long cells, std::string& error) const
+{
+  const long long size = static_cast<long long>(bytes);
+  const long long gl = this->MaxStorageBlockSize;
+  if ((gl <= 0 || size <= gl) && (cap <= 0 || size <= cap))
+  {
+    return true;
+  }
+  const bool byCap = cap > 0 && (gl <= 0 || cap < gl);
+  error = "The mesh needs a " + std::to_string(size) + "-byte shader storage buffer; " +
+    (byCap ? "MaximumBufferSize allows " + std::to_string(cap)
+           : "this OpenGL allows " + std::to_string(gl)) +
+    " (" + std::to_string(cells) + " cells are too many for one pass).";
+  return false;
+}

@@ -90,6 +90,13 @@ public:
   /// Largest shader storage buffer this context allows (bytes; 0 if unknown).
   long long GetMaxStorageBlockSize() const { return this->MaxStorageBlockSize; }
 
+  /**
+   * Whether a mesh buffer of `bytes` fits: within this OpenGL's storage-block limit and
+   * within `cap` bytes when cap > 0 (a mapper's MaximumBufferSize). Otherwise false,
+   * with a message naming both sizes and the number of cells.
+   */
+  bool FitsStorageBlock(size_t bytes, long long cap, long long cells, std::string& error) const;
+
   /// Upload `bytes` bytes to the storage buffer of a mesh binding (0..6).
   void Upload(int binding, const void* data, size_t bytes);
   size_t GetBytes(int binding) const { return this->BufferBytes[binding]; }

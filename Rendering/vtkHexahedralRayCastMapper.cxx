@@ -78,6 +78,7 @@ public:
   // What the uploaded data was made from.
   vtkUnstructuredGrid* Grid = nullptr;
   vtkMTimeType GeometryTime = 0;
+  vtkIdType GeometryCap = 0; // MaximumBufferSize the geometry was checked against
   vtkDataArray* Array = nullptr;
   vtkMTimeType ArrayTime = 0;
   int Association = -1;
@@ -166,7 +167,8 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // 1. Geometry and topology: only when the input's points or cells changed.
   const vtkMTimeType geometryTime = std::max(grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0,
     grid->GetCells() ? grid->GetCells()->GetMTime() : 0);
-  if (!impl.GeometryValid || impl.Grid != grid || impl.GeometryTime != geometryTime)
+  if (!impl.GeometryValid || impl.Grid != grid || impl.GeometryTime != geometryTime ||
+    impl.GeometryCap != this->MaximumBufferSize)
   {
     impl.GeometryValid = false;
     impl.ScalarsValid = false;
@@ -215,13 +217,11 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         }
       }
     }
-    const size_t largest = std::max(cellData.size() * 4, neighborData.size() * 4);
-    const long long most = impl.Passes.GetMaxStorageBlockSize();
-    if (most > 0 && static_cast<long long>(largest) > most)
+    const size_t largest =
+      std::max(std::max(cellData.size(), neighborData.size()), std::max(pointData.size(), boundary.size())) * 4;
+    if (!impl.Passes.FitsStorageBlock(largest, this->MaximumBufferSize, numCells, error))
     {
-      vtkErrorMacro("The mesh needs a " << largest << "-byte shader storage buffer; this OpenGL "
-                                        << "allows " << most << " (" << numCells
-                                        << " cells is too many for one pass).");
+      vtkErrorMacro(<< error);
       return;
     }
     impl.Passes.Upload(PointsBinding, pointData.data(), pointData.size() * sizeof(float));
@@ -231,6 +231,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     impl.NumberOfBoundaryFaces = static_cast<vtkIdType>(boundary.size());
     impl.Grid = grid;
     impl.GeometryTime = geometryTime;
+    impl.GeometryCap = this->MaximumBufferSize;
     impl.GeometryValid = true;
     this->NumberOfCells = numCells;
     ++this->GeometryUploadCount;
@@ -367,6 +368,7 @@ void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "QuadratureOrder: " << this->QuadratureOrder << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
+  os << indent << "MaximumBufferSize: " << this->MaximumBufferSize << "\n";
   os << indent << "UseDepthBuffer: " << this->UseDepthBuffer << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "UploadedBytes: " << this->UploadedBytes << " (" << this->GetUploadedBytesPerCell()

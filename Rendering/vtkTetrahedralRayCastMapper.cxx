@@ -92,6 +92,7 @@ public:
 
   vtkUnstructuredGrid* Grid = nullptr;
   vtkMTimeType GeometryTime = 0;
+  vtkIdType GeometryCap = 0; // MaximumBufferSize the geometry was checked against
   vtkDataArray* Array = nullptr;
   vtkMTimeType ArrayTime = 0;
   int Association = -1;
@@ -172,7 +173,8 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // 1. Geometry: planes, neighbours, boundary faces, when the points or cells changed.
   const vtkMTimeType geometryTime = std::max(grid->GetPoints()->GetMTime(), grid->GetCells() ? grid->GetCells()->GetMTime() : 0);
-  if (!impl.GeometryValid || impl.Grid != grid || impl.GeometryTime != geometryTime)
+  if (!impl.GeometryValid || impl.Grid != grid || impl.GeometryTime != geometryTime ||
+    impl.GeometryCap != this->MaximumBufferSize)
   {
     impl.GeometryValid = impl.ScalarsValid = false;
     double bounds[6];
@@ -318,6 +320,13 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         }
       }
     }
+    // The field (4 floats per tetrahedron) goes up with the scalars; planes are the largest.
+    if (!impl.Passes.FitsStorageBlock(std::max(planes.size(), boundary.size()) * sizeof(float),
+          this->MaximumBufferSize, static_cast<long long>(numTets), error))
+    {
+      vtkErrorMacro(<< error);
+      return;
+    }
     impl.Passes.Upload(PlanesBinding, planes.data(), planes.size() * sizeof(float));
     impl.Passes.Upload(NeighborsBinding, neighbors.data(), neighbors.size() * sizeof(int32_t));
     impl.Passes.Upload(BoundaryBinding, boundary.data(), boundary.size() * sizeof(float));
@@ -336,6 +345,7 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     impl.Grid = grid;
     impl.GeometryTime = geometryTime;
+    impl.GeometryCap = this->MaximumBufferSize;
     impl.GeometryValid = true;
     ++this->GeometryUploadCount;
   }
@@ -483,6 +493,7 @@ void vtkTetrahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
+  os << indent << "MaximumBufferSize: " << this->MaximumBufferSize << "\n";
   os << indent << "UseDepthBuffer: " << this->UseDepthBuffer << "\n";
   os << indent << "UploadedBytes: " << this->UploadedBytes << " (" << this->GetUploadedBytesPerCell()
      << " per tetrahedron, " << this->GetUploadedBytesPerOriginalCell() << " per original cell)\n";

@@ -39,6 +39,13 @@ public:
   ///@}
 
   ///@{
+  /// Largest GPU buffer the mesh may take, in bytes (default 0: OpenGL's own limit).
+  /// A mesh that needs more is refused with an error, not drawn.
+  vtkSetClampMacro(MaximumBufferSize, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(MaximumBufferSize, vtkIdType);
+  ///@}
+
+  ///@{
   /// Stop rays at the depth of opaque geometry already rendered (default on).
   vtkSetMacro(UseDepthBuffer, bool);
   vtkGetMacro(UseDepthBuffer, bool);
@@ -87,6 +94,7 @@ protected:
   ~vtkTetrahedralRayCastMapper() override;
 
   double EarlyRayTerminationOpacity = 0.999;
+  vtkIdType MaximumBufferSize = 0;
   bool UseDepthBuffer = true;
   int ScalarComponent = -1;
   int GeometryUploadCount = 0;
