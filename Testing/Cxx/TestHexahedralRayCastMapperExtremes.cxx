@@ -4,7 +4,7 @@
 // - extinction from 1e-4 to 1e4 per unit length, with an alpha = 1 node (the low ones
 //   also in meshes large enough to show them);
 // - the mesh offset by 1e6 and 1e9 from the origin (against the image at the origin);
-// - cells 1e-6 of the mesh size next to cells of size 1;
+// - cells 1e-6 of the mesh size next to cells of size 1/4 and of size 1;
 // - scalar ranges of width 1e-6 and 1e12;
 // - transfer functions: a step (coincident nodes), a single node, all-zero opacity
 //   (empty image, no cell segment integrated), opacity 1 everywhere;
@@ -200,6 +200,14 @@ int TestHexahedralRayCastMapperExtremes(int argc, char* argv[])
     {
       t.Aim(thin, azimuth, 20.0);
       HV_RUN(t.Check("tiny cells, azimuth " + std::to_string(azimuth), thin, 0.5, 1.0));
+    }
+    // One cell of size 1 and one 1e-6 thick beside it.
+    const std::vector<double> one = { -0.5, 0.5 }, pair = { -0.5, 0.5, 0.5 + 1e-6 };
+    vtkSmartPointer<vtkUnstructuredGrid> unit = Grid(pair, one, one, Wavy);
+    for (double azimuth : { 60.0, 90.0 })
+    {
+      t.Aim(unit, azimuth, 10.0);
+      HV_RUN(t.Check("a cell of size 1 beside one of 1e-6, azimuth " + std::to_string(azimuth), unit, 0.5, 1.0));
     }
   }
 
