@@ -5,6 +5,7 @@
 #include "vtkDoubleArray.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedraToTetrahedra.h"
+#include "vtkHexahedralMesh.h"
 #include "vtkHexahedralRayCastMapper.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -270,13 +271,7 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         reduced->SetNumberOfTuples(array->GetNumberOfTuples());
         for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
         {
-          double sum = 0.0;
-          for (int c = 0; c < nc; ++c)
-          {
-            const double x = array->GetComponent(i, c);
-            sum += x * x;
-          }
-          reduced->SetValue(i, this->ScalarComponent < 0 ? std::sqrt(sum) : array->GetComponent(i, this->ScalarComponent));
+          reduced->SetValue(i, vtkHexahedralMesh::ScalarValue(array, i, this->ScalarComponent));
         }
         impl.Reduced->ShallowCopy(grid);
         (cellFlag == 1 ? static_cast<vtkFieldData*>(impl.Reduced->GetCellData())

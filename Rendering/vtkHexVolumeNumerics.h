@@ -166,7 +166,8 @@ inline void CubicThroughSamples(const T f[4], T c[4])
   c[3] = T(4.5) * (-f[0] + T(3) * f[1] - T(3) * f[2] + f[3]);
 }
 
-/// Whether two of a cell's corners (VTK hexahedron order) share a point: an edge collapsed.
+/// Whether two of a cell's corners (VTK hexahedron order) share a point: an edge
+/// collapsed. Found once at upload; the GPU reads it as a flag (Cell.Collapsed).
 template <typename Id>
 inline bool HasCollapsedEdge(const Id ids[8])
 {

@@ -2,6 +2,7 @@
 
 #include "vtkAbstractMapper.h" // For VTK_GET_ARRAY_BY_NAME
 #include "vtkCamera.h"
+#include "vtkHexVolumeNumericsGLSL.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkOpenGLError.h"
@@ -9,6 +10,7 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
+#include "vtkRayCastListCommon.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
@@ -418,4 +420,16 @@ bool vtkHexVolumeRayCastPasses::FitsStorageBlock(size_t bytes, long long cap, lo
            : "this OpenGL allows " + std::to_string(gl)) +
     " (" + std::to_string(cells) + " cells are too many for one pass).";
   return false;
+}
+
+std::string vtkHexVolumeRayCastPasses::ExpandShader(const char* source, const char* tag, const char* common)
+{
+  std::string s = source;
+  if (tag && common)
+  {
+    vtkShaderProgram::Substitute(s, tag, common);
+  }
+  vtkShaderProgram::Substitute(s, "//VTK::RayCastListCommon::Dec", vtkRayCastListCommon);
+  vtkShaderProgram::Substitute(s, "//VTK::HexVolumeNumerics::Dec", vtkHexVolumeNumericsGLSL);
+  return s;
 }

@@ -57,6 +57,13 @@ public:
     std::string BoundaryVS, BoundaryGS, BoundaryFS, ResolveVS, ResolveFS;
   };
 
+  /**
+   * A shader source with the declarations every pass shares substituted in
+   * (//VTK::RayCastListCommon::Dec, //VTK::HexVolumeNumerics::Dec), and the mapper's
+   * own (`tag` replaced by `common`) when given.
+   */
+  static std::string ExpandShader(const char* source, const char* tag = nullptr, const char* common = nullptr);
+
   /// The error every mapper gives when vtkAbstractMapper::GetScalars finds nothing,
   /// naming the array asked for by name.
   static std::string NoScalarsMessage(int arrayAccessMode, const char* arrayName);
@@ -115,6 +122,8 @@ public:
 
   /// Counters read back after the last Render().
   const std::array<unsigned int, NumberOfCounters>& GetCounters() const { return this->Counters; }
+  /// Zero the counters, for a frame that draws nothing (a transparent volume).
+  void ClearCounters() { this->Counters.fill(0u); }
   /// Fragment capacity of the crossing list (grows with the need).
   long long GetFragmentCapacity() const { return this->FragmentCapacity; }
 

@@ -380,29 +380,12 @@ bool vtkHexahedralMesh::SetScalars(vtkDataArray* array, int association, int com
                                         << (cells ? " cells." : " points."));
     return false;
   }
-  auto value = [array, component, numComponents](vtkIdType i) {
-    if (numComponents == 1)
-    {
-      return array->GetComponent(i, 0);
-    }
-    if (component >= 0)
-    {
-      return array->GetComponent(i, component);
-    }
-    double sum = 0.0;
-    for (int c = 0; c < numComponents; ++c)
-    {
-      const double x = array->GetComponent(i, c);
-      sum += x * x;
-    }
-    return std::sqrt(sum);
-  };
   const vtkIdType n = cells ? this->GetNumberOfCells() : this->InputNumberOfPoints;
   this->Scalars.resize(static_cast<size_t>(n));
   double lo = 1e300, hi = -1e300;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const double s = value(cells ? this->OriginalCellIds[i] : i);
+    const double s = vtkHexahedralMesh::ScalarValue(array, cells ? this->OriginalCellIds[i] : i, component);
     this->Scalars[i] = s;
     if (std::isfinite(s))
     {
@@ -426,6 +409,22 @@ bool vtkHexahedralMesh::SetScalars(vtkDataArray* array, int association, int com
                     << " scalars are NaN or infinite; the cells that use them are rendered transparent.");
   }
   return true;
+}
+
+double vtkHexahedralMesh::ScalarValue(vtkDataArray* array, vtkIdType i, int component)
+{
+  const int n = array->GetNumberOfComponents();
+  if (n == 1 || component >= 0)
+  {
+    return array->GetComponent(i, n == 1 ? 0 : component);
+  }
+  double sum = 0.0;
+  for (int c = 0; c < n; ++c)
+  {
+    const double x = array->GetComponent(i, c);
+    sum += x * x;
+  }
+  return std::sqrt(sum);
 }
 
 double vtkHexahedralMesh::GetSize() const

@@ -115,6 +115,13 @@ public:
    * points). False for any other type or a wrong number of points.
    */
   static bool HexahedronCorners(int type, vtkIdType npts, const vtkIdType* pts, vtkIdType ids[8]);
+
+  /**
+   * Tuple i of `array` as every renderer reads it: a one-component array's value, else
+   * component `component`, or the magnitude for -1 (VTK's convention). The caller
+   * checks that `component` is below the number of components.
+   */
+  static double ScalarValue(vtkDataArray* array, vtkIdType i, int component);
 #endif
 
 protected:

@@ -21,7 +21,6 @@
 #include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
-#include "vtkHexVolumeNumericsGLSL.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralRayCastBoundaryFS.h"
 #include "vtkHexahedralRayCastBoundaryGS.h"
@@ -29,7 +28,6 @@
 #include "vtkHexahedralRayCastCommon.h"
 #include "vtkHexahedralRayCastResolveFS.h"
 #include "vtkHexahedralRayCastResolveVS.h"
-#include "vtkRayCastListCommon.h"
 
 #include <algorithm>
 #include <array>
@@ -55,15 +53,12 @@ enum Binding
 
 constexpr uint32_t kInvertedBit = 0x80000000u;
 constexpr uint32_t kDegenerateBit = 0x40000000u;
+constexpr uint32_t kCollapsedBit = 0x80000000u; // on the second id: an edge collapsed
 constexpr vtkIdType kMaxPoints = 0x40000000; // ids share 32 bits with the flags
 
 std::string ExpandShader(const char* source)
 {
-  std::string s = source;
-  vtkShaderProgram::Substitute(s, "//VTK::HexahedralRayCastCommon::Dec", vtkHexahedralRayCastCommon);
-  vtkShaderProgram::Substitute(s, "//VTK::RayCastListCommon::Dec", vtkRayCastListCommon);
-  vtkShaderProgram::Substitute(s, "//VTK::HexVolumeNumerics::Dec", vtkHexVolumeNumericsGLSL);
-  return s;
+  return vtkHexVolumeRayCastPasses::ExpandShader(source, "//VTK::HexahedralRayCastCommon::Dec", vtkHexahedralRayCastCommon);
 }
 
 }
@@ -197,6 +192,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     for (vtkIdType c = 0; c < numCells; ++c)
     {
       cellData[8 * c] |= orientation[c] < 0 ? kInvertedBit : (orientation[c] == 0 ? kDegenerateBit : 0u);
+      cellData[8 * c + 1] |= hvn::HasCollapsedEdge(&cellPoints[8 * c]) ? kCollapsedBit : 0u;
     }
     // Neighbour and the face by which it is entered; collapsed faces have neither.
     const std::vector<signed char>& neighborFaces = impl.Mesh->GetNeighborFaces();
@@ -311,12 +307,19 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     impl.PsiUploaded = true;
     ++this->PsiTableUploadCount;
   }
+  auto report = [&]() {
+    const auto& counters = impl.Passes.GetCounters();
+    this->LastNumberOfCrossings = counters[vtkHexVolumeRayCastPasses::Crossings];
+    this->LastNumberOfLostRays = counters[vtkHexVolumeRayCastPasses::LostRays];
+    this->LastNumberOfTruncatedPixels = counters[vtkHexVolumeRayCastPasses::TruncatedPixels];
+    this->LastNumberOfStepLimitHits = counters[vtkHexVolumeRayCastPasses::StepLimitHits];
+    this->LastNumberOfCellSegments = counters[vtkHexVolumeRayCastPasses::CellSegments];
+    this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+  };
   if (impl.TransferFunction->IsTransparent())
   {
-    // Nothing to draw, and the counters say so.
-    this->LastNumberOfCrossings = this->LastNumberOfLostRays = this->LastNumberOfTruncatedPixels = 0;
-    this->LastNumberOfStepLimitHits = this->LastNumberOfCellSegments = 0;
-    this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+    impl.Passes.ClearCounters(); // nothing to draw, and the counters say so
+    report();
     return;
   }
 
@@ -352,13 +355,7 @@ void vtkHexahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro(<< error);
     return;
   }
-  const auto& counters = impl.Passes.GetCounters();
-  this->LastNumberOfCrossings = counters[vtkHexVolumeRayCastPasses::Crossings];
-  this->LastNumberOfLostRays = counters[vtkHexVolumeRayCastPasses::LostRays];
-  this->LastNumberOfTruncatedPixels = counters[vtkHexVolumeRayCastPasses::TruncatedPixels];
-  this->LastNumberOfStepLimitHits = counters[vtkHexVolumeRayCastPasses::StepLimitHits];
-  this->LastNumberOfCellSegments = counters[vtkHexVolumeRayCastPasses::CellSegments];
-  this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+  report();
 }
 
 void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)

@@ -1,7 +1,6 @@
 #include "vtkRegularGridRayCastMapper.h"
 
 #include "vtkDataArray.h"
-#include "vtkHexVolumeNumericsGLSL.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralRayCastResolveVS.h"
 #include "vtkImageData.h"
@@ -13,7 +12,6 @@
 #include "vtkPartialPreIntegrationTable.h"
 #include "vtkPointData.h"
 #include "vtkPreIntegrationTable3D.h"
-#include "vtkRayCastListCommon.h"
 #include "vtkRegularGridRayCastFS.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
@@ -40,10 +38,7 @@ enum Binding
 
 std::string ExpandShader(const char* source)
 {
-  std::string s = source;
-  vtkShaderProgram::Substitute(s, "//VTK::RayCastListCommon::Dec", vtkRayCastListCommon);
-  vtkShaderProgram::Substitute(s, "//VTK::HexVolumeNumerics::Dec", vtkHexVolumeNumericsGLSL);
-  return s;
+  return vtkHexVolumeRayCastPasses::ExpandShader(source);
 }
 }
 

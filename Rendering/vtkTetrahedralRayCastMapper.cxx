@@ -6,8 +6,8 @@
 #include "vtkControlPointTable.h"
 #include "vtkDataArray.h"
 #include "vtkHexVolumeNumerics.h"
-#include "vtkHexVolumeNumericsGLSL.h"
 #include "vtkHexVolumeRayCastPasses.h"
+#include "vtkHexahedralMesh.h"
 #include "vtkIdTypeArray.h"
 #include "vtkLinearizedTransferFunction.h"
 #include "vtkNew.h"
@@ -15,7 +15,6 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPartialPreIntegrationTable.h"
 #include "vtkPoints.h"
-#include "vtkRayCastListCommon.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTetrahedralRayCastBoundaryFS.h"
@@ -57,11 +56,7 @@ enum Binding
 
 std::string ExpandShader(const char* source)
 {
-  std::string s = source;
-  vtkShaderProgram::Substitute(s, "//VTK::TetrahedralRayCastCommon::Dec", vtkTetrahedralRayCastCommon);
-  vtkShaderProgram::Substitute(s, "//VTK::RayCastListCommon::Dec", vtkRayCastListCommon);
-  vtkShaderProgram::Substitute(s, "//VTK::HexVolumeNumerics::Dec", vtkHexVolumeNumericsGLSL);
-  return s;
+  return vtkHexVolumeRayCastPasses::ExpandShader(source, "//VTK::TetrahedralRayCastCommon::Dec", vtkTetrahedralRayCastCommon);
 }
 
 struct FaceKey
@@ -370,18 +365,7 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       vtkErrorMacro("Component " << this->ScalarComponent << " of a " << nc << "-component array.");
       return;
     }
-    auto value = [&](vtkIdType i) {
-      if (nc == 1 || this->ScalarComponent >= 0)
-      {
-        return array->GetComponent(i, std::max(this->ScalarComponent, 0));
-      }
-      double sum = 0.0;
-      for (int c = 0; c < nc; ++c)
-      {
-        sum += array->GetComponent(i, c) * array->GetComponent(i, c);
-      }
-      return std::sqrt(sum);
-    };
+    auto value = [&](vtkIdType i) { return vtkHexahedralMesh::ScalarValue(array, i, this->ScalarComponent); };
     std::vector<float> field(4 * impl.Tets.size());
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (size_t t = 0; t < impl.Tets.size(); ++t)
@@ -454,9 +438,18 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     impl.Passes.Upload(PsiBinding, impl.Psi->GetTable(), n * n * sizeof(float));
     impl.PsiUploaded = true;
   }
+  auto report = [&]() {
+    const auto& counters = impl.Passes.GetCounters();
+    this->LastNumberOfCrossings = counters[vtkHexVolumeRayCastPasses::Crossings];
+    this->LastNumberOfLostRays = counters[vtkHexVolumeRayCastPasses::LostRays];
+    this->LastNumberOfTruncatedPixels = counters[vtkHexVolumeRayCastPasses::TruncatedPixels];
+    this->LastNumberOfCellSegments = counters[vtkHexVolumeRayCastPasses::CellSegments];
+    this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+  };
   if (impl.TransferFunction->IsTransparent())
   {
-    this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+    impl.Passes.ClearCounters(); // nothing to draw, and the counters say so
+    report();
     return;
   }
 
@@ -481,12 +474,7 @@ void vtkTetrahedralRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro(<< error);
     return;
   }
-  const auto& counters = impl.Passes.GetCounters();
-  this->LastNumberOfCrossings = counters[vtkHexVolumeRayCastPasses::Crossings];
-  this->LastNumberOfLostRays = counters[vtkHexVolumeRayCastPasses::LostRays];
-  this->LastNumberOfTruncatedPixels = counters[vtkHexVolumeRayCastPasses::TruncatedPixels];
-  this->LastNumberOfCellSegments = counters[vtkHexVolumeRayCastPasses::CellSegments];
-  this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+  report();
 }
 
 void vtkTetrahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)

@@ -119,19 +119,6 @@ vec4 CubicThroughSamples(float f[4])
   return c;
 }
 
-bool HasCollapsedEdge(uint ids[8])
-{
-  const int edges[24] = int[24](0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4, 0, 4, 1, 5, 2, 6, 3, 7);
-  for (int e = 0; e < 12; ++e)
-  {
-    if (ids[edges[2 * e]] == ids[edges[2 * e + 1]])
-    {
-      return true;
-    }
-  }
-  return false;
-}
-
 float EvaluateCubic(vec4 c, float lambda)
 {
   return ((c.w * lambda + c.z) * lambda + c.y) * lambda + c.x;

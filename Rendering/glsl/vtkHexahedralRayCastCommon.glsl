@@ -3,7 +3,8 @@
 // relative to the mesh centre:
 layout(std430, binding = 0) readonly buffer PointsBuffer { float Points[]; };
 // 8 point ids per cell; in the first id, bit 31 marks a cell written with
-// left-handed ordering and bit 30 a cell of zero volume.
+// left-handed ordering and bit 30 a cell of zero volume; in the second, bit 31 a cell
+// with a collapsed edge (a wedge, pyramid or tetrahedron written as a hexahedron).
 layout(std430, binding = 1) readonly buffer CellsBuffer { uint Cells[]; };
 // 6 per cell: (neighbour << 3) | neighbour's face, or -1 on the boundary.
 layout(std430, binding = 2) readonly buffer NeighborsBuffer { int Neighbors[]; };
@@ -31,6 +32,7 @@ struct Cell
   uint Ids[8];
   vec3 X[8];
   float Orientation; // +1, -1 (left-handed), 0 (no volume)
+  bool Collapsed;    // an edge collapsed to a point
 };
 
 Cell LoadCell(uint cell)
@@ -38,6 +40,7 @@ Cell LoadCell(uint cell)
   Cell c;
   uint first = Cells[8u * cell];
   c.Orientation = (first & 0x40000000u) != 0u ? 0.0 : ((first & 0x80000000u) != 0u ? -1.0 : 1.0);
+  c.Collapsed = (Cells[8u * cell + 1u] & 0x80000000u) != 0u;
   for (int k = 0; k < 8; ++k)
   {
     uint id = Cells[8u * cell + uint(k)] & kIdMask;

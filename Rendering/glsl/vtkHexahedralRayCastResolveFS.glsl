@@ -35,7 +35,7 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
   float a[8];
   TrilinearCoefficients(f, a);
   cubic = CubicAlongSegment(a, p0, p1 - p0);
-  if (HasCollapsedEdge(c.Ids))
+  if (c.Collapsed)
   {
     vec3 ax[8];
     TrilinearCoefficientsVec(c.X, ax);

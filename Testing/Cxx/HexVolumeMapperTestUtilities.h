@@ -145,6 +145,28 @@ struct ImageErrors
   vtkIdType NonFinite;
 };
 
+/// Print a comparison and check it: no non-finite pixel, RMSE and maximum within bounds.
+inline int CheckErrors(const std::string& name, const ImageErrors& e, double rmse, double maximum)
+{
+  std::cout << name << ": RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255\n";
+  HV_CHECK(e.NonFinite == 0, name << ": non-finite pixels");
+  HV_CHECK(e.RMSE <= rmse && e.Maximum <= maximum,
+    name << ": RMSE " << e.RMSE << " (bound " << rmse << "), max " << e.Maximum << " (bound " << maximum << ")");
+  return EXIT_SUCCESS;
+}
+
+/// Pixels of an 8-bit RGB image that are not black.
+inline vtkIdType LitPixels(vtkImageData* image)
+{
+  const unsigned char* p = static_cast<unsigned char*>(image->GetScalarPointer());
+  vtkIdType lit = 0;
+  for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
+  {
+    lit += (p[3 * i] | p[3 * i + 1] | p[3 * i + 2]) ? 1 : 0;
+  }
+  return lit;
+}
+
 /// Write an 8-bit image as PNG (for looking at a failure).
 inline void WritePNG(vtkImageData* image, const std::string& path)
 {

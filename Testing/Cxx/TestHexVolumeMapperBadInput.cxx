@@ -53,16 +53,6 @@ public:
 };
 vtkStandardNewMacro(CapturingOutputWindow);
 
-vtkIdType LitPixels(vtkImageData* image)
-{
-  const unsigned char* p = static_cast<unsigned char*>(image->GetScalarPointer());
-  vtkIdType lit = 0;
-  for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
-  {
-    lit += (p[3 * i] | p[3 * i + 1] | p[3 * i + 2]) ? 1 : 0;
-  }
-  return lit;
-}
 }
 
 int TestHexVolumeMapperBadInput(int, char*[])
@@ -160,7 +150,7 @@ int TestHexVolumeMapperBadInput(int, char*[])
         mapper->SetScalarModeToUsePointFieldData();
         mapper->SelectScalarArray(r.Array);
       }
-      const vtkIdType lit = LitPixels(scene.Render());
+      const vtkIdType lit = hvtest::LitPixels(scene.Render());
       std::cout << name << ", " << r.What << ": " << output->Errors << " errors, " << lit << " pixels drawn\n";
       HV_CHECK(output->Errors >= 1, name << ", " << r.What << ": no error");
       HV_CHECK(!r.Mention || output->Text.find(r.Mention) != std::string::npos,
@@ -170,10 +160,10 @@ int TestHexVolumeMapperBadInput(int, char*[])
     }
 
     mapper->SetInputData(good);
-    const vtkIdType litGood = LitPixels(scene.Render());
+    const vtkIdType litGood = hvtest::LitPixels(scene.Render());
     output->Reset();
     mapper->SetInputData(nanPoint);
-    const vtkIdType lit = LitPixels(scene.Render());
+    const vtkIdType lit = hvtest::LitPixels(scene.Render());
     std::cout << name << ", NaN point: " << output->Errors << " errors, " << output->Warnings << " warnings, "
               << lit << " pixels drawn (" << litGood << " without it)\n";
     HV_CHECK(output->Errors == 0 && output->Warnings >= 1 && output->Text.find("NaN") != std::string::npos,
@@ -196,7 +186,7 @@ int TestHexVolumeMapperBadInput(int, char*[])
     std::cout << name << ", three components: magnitude max " << em.Maximum << "/255, component 1 max "
               << ec.Maximum << "/255, errors " << output->Errors << "\n";
     HV_CHECK(output->Errors == 0, name << ": errors for a multi-component array: " << output->Text);
-    HV_CHECK(LitPixels(mRef) > litGood / 2 && LitPixels(cRef) > litGood / 4, name << ": nothing drawn");
+    HV_CHECK(hvtest::LitPixels(mRef) > litGood / 2 && hvtest::LitPixels(cRef) > litGood / 4, name << ": nothing drawn");
     HV_CHECK(em.Maximum <= 2.0 && ec.Maximum <= 2.0,
       name << ": magnitude differs by " << em.Maximum << ", component by " << ec.Maximum);
     // A mesh beyond the buffer limit (here a cap of 1 KiB): refused, then drawn again
@@ -208,10 +198,10 @@ int TestHexVolumeMapperBadInput(int, char*[])
       mapper->SetScalarModeToDefault();
       mapper->SetScalarComponent(-1);
       mapper->SetMaximumBufferSize(1024);
-      const vtkIdType capped = LitPixels(scene.Render());
+      const vtkIdType capped = hvtest::LitPixels(scene.Render());
       const std::string text = output->Text;
       mapper->SetMaximumBufferSize(0);
-      const vtkIdType lifted = LitPixels(scene.Render());
+      const vtkIdType lifted = hvtest::LitPixels(scene.Render());
       std::cout << name << ", 1 KiB buffer cap: " << capped << " pixels drawn, then " << lifted << " without it\n";
       HV_CHECK(capped == 0 && text.find("MaximumBufferSize allows 1024") != std::string::npos,
         name << ": a mesh beyond the buffer cap was not refused with a message: " << text);
@@ -220,7 +210,7 @@ int TestHexVolumeMapperBadInput(int, char*[])
       mapper->SetScalarModeToUsePointFieldData();
     }
     output->Reset();
-    const vtkIdType beyond = LitPixels(render("v", 5));
+    const vtkIdType beyond = hvtest::LitPixels(render("v", 5));
     std::cout << name << ", component 5 of 3: " << output->Errors << " errors, " << beyond << " pixels drawn\n";
     HV_CHECK(output->Errors >= 1 && beyond == 0, name << ": component 5 of a 3-component array was not refused");
   }

@@ -113,15 +113,6 @@ struct Scene
   }
 };
 
-int Check(const std::string& name, const hvtest::ImageErrors& e, double rmse, double maximum)
-{
-  std::cout << name << ": RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255\n";
-  HV_CHECK(e.NonFinite == 0, name << ": non-finite pixels");
-  HV_CHECK(e.RMSE <= rmse && e.Maximum <= maximum,
-    name << ": RMSE " << e.RMSE << " (bound " << rmse << "), max " << e.Maximum << " (bound " << maximum << ")");
-  return EXIT_SUCCESS;
-}
-
 }
 
 int TestHexahedralRayCastMapperBrokenMeshes(int, char*[])
@@ -150,8 +141,8 @@ int TestHexahedralRayCastMapperBrokenMeshes(int, char*[])
     {
       hvtest::AimCamera(camera, bounds, view[0], view[1], 1.3);
       vtkSmartPointer<vtkImageData> reference = scene.Reference(hanging);
-      HV_RUN(Check("  reference, hanging nodes vs twin", hvtest::Compare8Bit(reference, scene.Reference(twin)), 0.5, 1.0));
-      HV_RUN(Check("  GPU, hanging nodes", hvtest::Compare8Bit(scene.Render(hanging), reference), 0.5, 2.0));
+      HV_RUN(hvtest::CheckErrors("  reference, hanging nodes vs twin", hvtest::Compare8Bit(reference, scene.Reference(twin)), 0.5, 1.0));
+      HV_RUN(hvtest::CheckErrors("  GPU, hanging nodes", hvtest::Compare8Bit(scene.Render(hanging), reference), 0.5, 2.0));
       HV_CHECK(scene.S.Mapper->GetLastNumberOfLostRays() == 0, "hanging nodes: lost rays");
     }
   }
@@ -169,8 +160,8 @@ int TestHexahedralRayCastMapperBrokenMeshes(int, char*[])
     {
       hvtest::AimCamera(camera, bounds, view[0], view[1], 1.2);
       vtkSmartPointer<vtkImageData> reference = scene.Reference(connected);
-      HV_RUN(Check("  reference, soup vs connected", hvtest::Compare8Bit(scene.Reference(soup), reference), 0.5, 1.0));
-      HV_RUN(Check("  GPU, soup", hvtest::Compare8Bit(scene.Render(soup), reference), 1.0, 4.0));
+      HV_RUN(hvtest::CheckErrors("  reference, soup vs connected", hvtest::Compare8Bit(scene.Reference(soup), reference), 0.5, 1.0));
+      HV_RUN(hvtest::CheckErrors("  GPU, soup", hvtest::Compare8Bit(scene.Render(soup), reference), 1.0, 4.0));
       std::cout << "    crossings " << scene.S.Mapper->GetLastNumberOfCrossings() << ", truncated pixels "
                 << scene.S.Mapper->GetLastNumberOfTruncatedPixels() << ", lost rays "
                 << scene.S.Mapper->GetLastNumberOfLostRays() << "\n";
@@ -261,7 +252,7 @@ int TestHexahedralRayCastMapperBrokenMeshes(int, char*[])
                 << lost << "\n";
       HV_CHECK(masked > 0, "the twisted cell is not in view");
       HV_CHECK(lost <= masked, lost << " lost rays, more than the twisted cell's footprint");
-      HV_RUN(Check("  broken cells, outside the twisted one", hvtest::Compare8Bit(gpu, reference), 1.0, 4.0));
+      HV_RUN(hvtest::CheckErrors("  broken cells, outside the twisted one", hvtest::Compare8Bit(gpu, reference), 1.0, 4.0));
     }
   }
   return EXIT_SUCCESS;

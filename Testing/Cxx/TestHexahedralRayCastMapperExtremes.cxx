@@ -103,18 +103,15 @@ struct Extremes
       : hvtest::ReferenceImage(mesh, this->Scene.Property, this->Scene.Camera(), this->Size, this->Size);
     const hvtest::ImageErrors e = hvtest::Compare8Bit(gpu, reference);
     const vtkIdType lost = this->Scene.Mapper->GetLastNumberOfLostRays();
-    std::cout << name << ": RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255, lost rays " << lost
-              << ", segments " << this->Scene.Mapper->GetLastNumberOfCellSegments() << "\n";
+    std::cout << name << ": lost rays " << lost << ", segments " << this->Scene.Mapper->GetLastNumberOfCellSegments()
+              << "\n";
     if (e.NonFinite != 0 || lost != 0 || !(e.RMSE <= rmse && e.Maximum <= maximum))
     {
       hvtest::WritePNG(gpu, this->FailurePrefix + "-gpu.png");
       hvtest::WritePNG(reference, this->FailurePrefix + "-reference.png");
     }
-    HV_CHECK(e.NonFinite == 0, name << ": non-finite pixels");
     HV_CHECK(lost == 0, name << ": " << lost << " lost rays");
-    HV_CHECK(e.RMSE <= rmse && e.Maximum <= maximum,
-      name << ": RMSE " << e.RMSE << " (bound " << rmse << "), max " << e.Maximum << " (bound " << maximum << ")");
-    return EXIT_SUCCESS;
+    return hvtest::CheckErrors(name, e, rmse, maximum);
   }
 
   void Aim(vtkUnstructuredGrid* mesh, double azimuth, double elevation)

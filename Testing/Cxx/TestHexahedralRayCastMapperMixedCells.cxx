@@ -160,26 +160,6 @@ struct MixedBox
   }
 };
 
-int CheckImages(const char* name, const hvtest::ImageErrors& e, double rmse, double maximum)
-{
-  std::cout << name << ": RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255\n";
-  HV_CHECK(e.NonFinite == 0, name << ": non-finite pixels");
-  HV_CHECK(e.RMSE <= rmse && e.Maximum <= maximum,
-    name << ": RMSE " << e.RMSE << " (bound " << rmse << "), max " << e.Maximum << " (bound " << maximum << ")");
-  return EXIT_SUCCESS;
-}
-
-double LitFraction(vtkImageData* image)
-{
-  const unsigned char* px = static_cast<unsigned char*>(image->GetScalarPointer());
-  const vtkIdType n = image->GetNumberOfPoints();
-  vtkIdType lit = 0;
-  for (vtkIdType p = 0; p < n; ++p)
-  {
-    lit += (px[3 * p] | px[3 * p + 1] | px[3 * p + 2]) ? 1 : 0;
-  }
-  return double(lit) / double(n);
-}
 }
 
 int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
@@ -257,9 +237,10 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
   {
     hvtest::AimCamera(camera, bounds, view[0], view[1], 1.3);
     vtkSmartPointer<vtkImageData> reference = hvtest::ReferenceImage(box.Mixed, property, camera, size, size);
-    std::cout << "view " << view[0] << "/" << view[1] << ": lit " << LitFraction(reference) << "\n";
-    HV_CHECK(LitFraction(reference) > 0.2, "the view misses the mesh");
-    if (CheckImages("  reference mixed vs twin",
+    const double lit = double(hvtest::LitPixels(reference)) / (size * size);
+    std::cout << "view " << view[0] << "/" << view[1] << ": lit " << lit << "\n";
+    HV_CHECK(lit > 0.2, "the view misses the mesh");
+    if (hvtest::CheckErrors("  reference mixed vs twin",
           hvtest::Compare8Bit(reference, hvtest::ReferenceImage(box.Twin, property, camera, size, size)), 0.5,
           1.0))
     {
@@ -274,7 +255,7 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
       const std::string name = std::string("  ") + vtkHexVolumeMapper::GetMethodName(method);
       std::cout << name << ": lost rays " << mapper->GetLastNumberOfLostRays() << "\n";
       HV_CHECK(mapper->GetLastNumberOfLostRays() == 0, name << ": lost rays");
-      if (CheckImages(name.c_str(), hvtest::Compare8Bit(image, reference), 0.5, 2.0))
+      if (hvtest::CheckErrors(name.c_str(), hvtest::Compare8Bit(image, reference), 0.5, 2.0))
       {
         hvtest::WritePNG(image, hvtest::TemporaryPath(argc, argv, "MixedCells-gpu.png"));
         hvtest::WritePNG(reference, hvtest::TemporaryPath(argc, argv, "MixedCells-reference.png"));
@@ -288,7 +269,7 @@ int TestHexahedralRayCastMapperMixedCells(int argc, char* argv[])
     mapper->SelectScalarArray("wavy");
     vtkSmartPointer<vtkImageData> image = grab();
     HV_CHECK(mapper->GetLastNumberOfLostRays() == 0, "wavy: lost rays");
-    if (CheckImages("  quadrature, wavy field",
+    if (hvtest::CheckErrors("  quadrature, wavy field",
           hvtest::Compare8Bit(image, hvtest::ReferenceImage(box.Mixed, property, camera, size, size, "wavy")), 1.0,
           4.0))
     {
