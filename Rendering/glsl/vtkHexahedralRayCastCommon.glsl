@@ -55,30 +55,61 @@ struct Face
   bool Reversed;
 };
 
+vec3 PickCorner(int k, vec3 x0, vec3 x1, vec3 x2, vec3 x3)
+{
+  return k == 0 ? x0 : (k == 1 ? x1 : (k == 2 ? x2 : x3));
+}
+
+uint PickId(int k, uint i0, uint i1, uint i2, uint i3)
+{
+  return k == 0 ? i0 : (k == 1 ? i1 : (k == 2 ? i2 : i3));
+}
+
+// The corners are picked by selection, not by indexing with the rotation: where `face`
+// is a constant (NextCrossing) every index below is one, and the cell's arrays stay in
+// registers instead of being gathered from scratch memory per lane.
 Face CellFace(Cell c, int face)
 {
-  uint ids[4];
-  for (int k = 0; k < 4; ++k)
-  {
-    ids[k] = c.Ids[kHexFaces[4 * face + k]];
-  }
+  int c0 = kHexFaces[4 * face];
+  int c1 = kHexFaces[4 * face + 1];
+  int c2 = kHexFaces[4 * face + 2];
+  int c3 = kHexFaces[4 * face + 3];
+  uint i0 = c.Ids[c0];
+  uint i1 = c.Ids[c1];
+  uint i2 = c.Ids[c2];
+  uint i3 = c.Ids[c3];
   int first = 0;
-  for (int k = 1; k < 4; ++k)
+  uint smallest = i0;
+  if (i1 < smallest)
   {
-    if (ids[k] < ids[first])
-    {
-      first = k;
-    }
+    first = 1;
+    smallest = i1;
+  }
+  if (i2 < smallest)
+  {
+    first = 2;
+    smallest = i2;
+  }
+  if (i3 < smallest)
+  {
+    first = 3;
   }
   Face f;
-  f.Reversed = ids[(first + 3) % 4] < ids[(first + 1) % 4];
-  for (int k = 0; k < 4; ++k)
-  {
-    int local = f.Reversed ? (first - k + 4) % 4 : (first + k) % 4;
-    int corner = kHexFaces[4 * face + local];
-    f.Q[k] = c.X[corner];
-    f.P[k] = CornerParametric(corner);
-  }
+  f.Reversed = PickId((first + 3) & 3, i0, i1, i2, i3) < PickId((first + 1) & 3, i0, i1, i2, i3);
+  int stride = f.Reversed ? 3 : 1;
+  vec3 x0 = c.X[c0], x1 = c.X[c1], x2 = c.X[c2], x3 = c.X[c3];
+  vec3 p0 = CornerParametric(c0), p1 = CornerParametric(c1), p2 = CornerParametric(c2), p3 = CornerParametric(c3);
+  int k1 = (first + stride) & 3;
+  int k2 = (first + 2) & 3;
+  int k3 = (first + 3 * stride) & 3;
+  f.Q[0] = PickCorner(first, x0, x1, x2, x3);
+  f.Q[1] = PickCorner(k1, x0, x1, x2, x3);
+  f.Q[2] = PickCorner(k2, x0, x1, x2, x3);
+  f.Q[3] = PickCorner(k3, x0, x1, x2, x3);
+  f.P[0] = PickCorner(first, p0, p1, p2, p3);
+  f.P[1] = PickCorner(k1, p0, p1, p2, p3);
+  f.P[2] = PickCorner(k2, p0, p1, p2, p3);
+  f.P[3] = PickCorner(k3, p0, p1, p2, p3);
   return f;
 }
 

@@ -66,52 +66,86 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
 // tiny cells it cannot reach back to a face the ray crossed earlier. `strict` (a ray
 // stalled at an edge, see Traverse) counts only crossings beyond t0 + CrossingTolerance
 // and takes no fallback. Returns the face, or -1.
+// The running choice of NextCrossing: the best crossing so far and the fallback.
+struct CrossingChoice
+{
+  vec3 Best; // (t, u, v)
+  int BestIndex;
+  vec3 BestParametric; // the hit in the cell's parametric coordinates
+  vec3 Fallback;
+  int FallbackIndex;
+  vec3 FallbackParametric;
+};
+
+void ConsiderHit(inout CrossingChoice choice, vec3 h, int f, Face face, float outward, float slack, int entryFace,
+  vec3 d, float t0, bool forward, float fallbackWindow)
+{
+  float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
+  if (!(forward ? facing >= 0.0 : facing <= 0.0))
+  {
+    return;
+  }
+  bool candidate =
+    forward ? (h.x >= t0 - slack && h.x < choice.Best.x) : (h.x <= t0 + slack && h.x > choice.Best.x);
+  if (candidate)
+  {
+    choice.Best = h;
+    choice.BestIndex = f;
+    choice.BestParametric = FaceParametric(face, h.yz);
+  }
+  else if (f != entryFace && (forward ? h.x > choice.Fallback.x : h.x < choice.Fallback.x) &&
+    abs(h.x - t0) <= fallbackWindow)
+  {
+    choice.Fallback = h;
+    choice.FallbackIndex = f;
+    choice.FallbackParametric = FaceParametric(face, h.yz);
+  }
+}
+
+// One face of NextCrossing; called with a constant `f` for each face, so that the
+// face's corners are registers (see CellFace).
+void ConsiderFace(inout CrossingChoice choice, Cell c, int f, int entryFace, vec3 o, vec3 d, float t0,
+  bool forward, bool strict, float fallbackWindow)
+{
+  Face face = CellFace(c, f);
+  vec3 hit0, hit1;
+  int n = IntersectFace(o, d, face, hit0, hit1);
+  float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
+  float slack = (f == entryFace || strict) ? -CrossingTolerance : CrossingTolerance;
+  if (n > 0)
+  {
+    ConsiderHit(choice, hit0, f, face, outward, slack, entryFace, d, t0, forward, fallbackWindow);
+  }
+  if (n > 1)
+  {
+    ConsiderHit(choice, hit1, f, face, outward, slack, entryFace, d, t0, forward, fallbackWindow);
+  }
+}
+
 int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, bool strict, out vec3 best,
-  out Face bestFace)
+  out vec3 bestParametric)
 {
   float extent = (length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1])) / max(length(d), 1e-30);
   float fallbackWindow = strict ? -1.0 : min(1e3 * CrossingTolerance, max(1e-2 * extent, 16.0 * CrossingTolerance));
-  int bestIndex = -1;
-  int fallbackIndex = -1;
-  vec3 fallback = vec3(forward ? -1e30 : 1e30, 0.0, 0.0);
-  Face fallbackFace;
-  best = vec3(forward ? 1e30 : -1e30, 0.0, 0.0);
-  for (int f = 0; f < 6; ++f)
+  CrossingChoice choice;
+  choice.BestIndex = -1;
+  choice.FallbackIndex = -1;
+  choice.Fallback = vec3(forward ? -1e30 : 1e30, 0.0, 0.0);
+  choice.Best = vec3(forward ? 1e30 : -1e30, 0.0, 0.0);
+  ConsiderFace(choice, c, 0, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 1, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 2, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 3, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 4, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 5, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  best = choice.Best;
+  bestParametric = choice.BestParametric;
+  int bestIndex = choice.BestIndex;
+  if (bestIndex < 0 && choice.FallbackIndex >= 0)
   {
-    Face face = CellFace(c, f);
-    vec3 hits[2];
-    int n = IntersectFace(o, d, face, hits[0], hits[1]);
-    float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
-    float slack = (f == entryFace || strict) ? -CrossingTolerance : CrossingTolerance;
-    for (int i = 0; i < n; ++i)
-    {
-      vec3 h = hits[i];
-      float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
-      if (!(forward ? facing >= 0.0 : facing <= 0.0))
-      {
-        continue;
-      }
-      bool candidate = forward ? (h.x >= t0 - slack && h.x < best.x) : (h.x <= t0 + slack && h.x > best.x);
-      if (candidate)
-      {
-        best = h;
-        bestIndex = f;
-        bestFace = face;
-      }
-      else if (f != entryFace && (forward ? h.x > fallback.x : h.x < fallback.x) &&
-        abs(h.x - t0) <= fallbackWindow)
-      {
-        fallback = h;
-        fallbackIndex = f;
-        fallbackFace = face;
-      }
-    }
-  }
-  if (bestIndex < 0 && fallbackIndex >= 0)
-  {
-    best = fallback;
-    bestIndex = fallbackIndex;
-    bestFace = fallbackFace;
+    best = choice.Fallback;
+    bestIndex = choice.FallbackIndex;
+    bestParametric = choice.FallbackParametric;
   }
   if (bestIndex >= 0)
   {
@@ -171,8 +205,7 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
       }
       p0 = FaceParametric(entry, uv);
     }
-    vec3 exitHit;
-    Face exitFace;
+    vec3 exitHit, p1;
     int face = -1;
     if (stalled > kMaxStalledSteps)
     {
@@ -183,11 +216,11 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
     }
     if (stalled > 4)
     {
-      face = NextCrossing(c, entryFace, o, d, t0, true, true, exitHit, exitFace);
+      face = NextCrossing(c, entryFace, o, d, t0, true, true, exitHit, p1);
     }
     if (face < 0)
     {
-      face = NextCrossing(c, entryFace, o, d, t0, true, false, exitHit, exitFace);
+      face = NextCrossing(c, entryFace, o, d, t0, true, false, exitHit, p1);
     }
     if (face < 0)
     {
@@ -201,7 +234,6 @@ float Traverse(uint cell, int entryFace, float t0, vec3 p0, vec3 o, vec3 d, floa
       return t0;
     }
     float t1 = exitHit.x;
-    vec3 p1 = FaceParametric(exitFace, exitHit.yz);
     if (step == 0 && entryFace >= 0 && !InsideCell(c, o, d, t0, t1, p0, p1))
     {
       return t0; // not an entry after all
@@ -246,9 +278,8 @@ bool LocateOrigin(uint cell, int face, float t, vec3 o, vec3 d, out uint originC
   for (int step = 0; step < MaxSteps; ++step)
   {
     Cell c = LoadCell(cell);
-    vec3 hit;
-    Face previousFace;
-    int previous = NextCrossing(c, face, o, d, t, false, false, hit, previousFace);
+    vec3 hit, hitParametric;
+    int previous = NextCrossing(c, face, o, d, t, false, false, hit, hitParametric);
     if (previous < 0)
     {
       return false;
