@@ -10,7 +10,11 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
+#include "vtkHexahedralRayCastResolveVS.h"
+#include "vtkObjectFactory.h"
+#include "vtkRayCastCompositeFS.h"
 #include "vtkRayCastListCommon.h"
+#include "vtkRayCastResumeCommon.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
@@ -95,6 +99,81 @@ void vtkHexVolumeRayCastPasses::Camera::SetUniforms(vtkShaderProgram* program)
 
 // Calls the mapper's release handler with the window's context pushed, whoever
 // asks: the window (finalised or deleted first) or the mapper.
+// A compute program behind vtkShaderProgram's uniform interface: VTK 9.2's shader
+// classes have no compute stage, so the program is compiled and linked here, and the
+// mappers set its uniforms as they do for their other passes. Not in the window's
+// shader cache: Release() deletes it.
+class vtkHexVolumeRayCastPasses::ComputeProgram : public vtkShaderProgram
+{
+public:
+  static ComputeProgram* New() { VTK_STANDARD_NEW_BODY(ComputeProgram); }
+  vtkTypeMacro(ComputeProgram, vtkShaderProgram);
+
+  /// Compile and link a complete compute shader; false, with the log in `error`.
+  bool Build(const std::string& source, std::string& error)
+  {
+    GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = 0;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok)
+    {
+      error = "the resolve compute shader did not compile: " + Log(shader, false);
+      glDeleteShader(shader);
+      return false;
+    }
+    GLuint program = glCreateProgram();
+    glAttachShader(program, shader);
+    glLinkProgram(program);
+    glDeleteShader(shader); // goes with the program
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok)
+    {
+      error = "the resolve compute shader did not link: " + Log(program, true);
+      glDeleteProgram(program);
+      return false;
+    }
+    this->Handle = static_cast<int>(program);
+    this->Linked = true;
+    return true;
+  }
+
+  /// Make it the current program (vtkShaderProgram's own Bind/Release are protected:
+  /// the shader cache binds the others).
+  void Use() { this->Bind(); }
+  void Unuse() { this->Release(); }
+
+  /// Delete the program (its context current), or forget it (its context is gone).
+  void Free(bool contextCurrent)
+  {
+    if (contextCurrent && this->Handle)
+    {
+      glDeleteProgram(static_cast<GLuint>(this->Handle));
+    }
+    this->Handle = 0;
+    this->Linked = false;
+  }
+
+protected:
+  ComputeProgram() = default;
+  ~ComputeProgram() override = default;
+
+private:
+  static std::string Log(GLuint object, bool program)
+  {
+    GLint length = 0;
+    program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length) : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+    std::string log(static_cast<size_t>(std::max(length, 1)), '\0');
+    program ? glGetProgramInfoLog(object, length, nullptr, &log[0]) : glGetShaderInfoLog(object, length, nullptr, &log[0]);
+    return log.substr(0, std::min<size_t>(log.find('\0'), 4000));
+  }
+
+  ComputeProgram(const ComputeProgram&) = delete;
+  void operator=(const ComputeProgram&) = delete;
+};
+
 class vtkHexVolumeRayCastPasses::ResourceCallback : public vtkGenericOpenGLResourceFreeCallback
 {
 public:
@@ -250,6 +329,10 @@ std::string vtkHexVolumeRayCastPasses::CommonDefinitions()
   s += Define("HV_COUNTER_TRUNCATED_PIXELS", TruncatedPixels);
   s += Define("HV_COUNTER_STEP_LIMIT_HITS", StepLimitHits);
   s += Define("HV_COUNTER_CELL_SEGMENTS", CellSegments);
+  s += Define("HV_COUNTER_SUSPENDED_RAYS", SuspendedRays);
+  s += Define("HV_RAY_STATE_BINDING", RayStateBinding);
+  s += Define("HV_ACTIVE_RAYS_IN_BINDING", ActiveRaysInBinding);
+  s += Define("HV_ACTIVE_RAYS_OUT_BINDING", ActiveRaysOutBinding);
   return s;
 }
 
@@ -419,8 +502,22 @@ bool vtkHexVolumeRayCastPasses::ReadyPrograms(
         return false;
       }
     }
-    pair.Resolve =
-      cache->ReadyShaderProgram(compose(shaders.ResolveVS).c_str(), compose(shaders.ResolveFS).c_str(), "");
+    if (!shaders.ResolveCS.empty())
+    {
+      ComputeProgram* compute = ComputeProgram::New();
+      if (!compute->Build(compose(shaders.ResolveCS), error))
+      {
+        compute->Delete();
+        return false;
+      }
+      pair.Resolve = compute;
+      pair.Compute = true;
+    }
+    else
+    {
+      pair.Resolve =
+        cache->ReadyShaderProgram(compose(shaders.ResolveVS).c_str(), compose(shaders.ResolveFS).c_str(), "");
+    }
     if (!pair.Resolve)
     {
       error = "the resolve-pass shaders did not compile";
@@ -461,6 +558,21 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     glBindTexture(GL_TEXTURE_2D, 0);
     this->HeadSize[0] = width;
     this->HeadSize[1] = height;
+  }
+  // The resumable resolve's result image (made here, before any texture unit is given
+  // to the depth copy: a raw bind below would unbind it behind vtkOpenGLState's back).
+  if (!shaders.ResolveCS.empty() && (this->ResultSize[0] != width || this->ResultSize[1] != height))
+  {
+    if (this->ResultTexture)
+    {
+      glDeleteTextures(1, &this->ResultTexture);
+    }
+    glGenTextures(1, &this->ResultTexture);
+    glBindTexture(GL_TEXTURE_2D, this->ResultTexture);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, width, height);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    this->ResultSize[0] = width;
+    this->ResultSize[1] = height;
   }
   const long long wanted = std::max<long long>(4LL * width * height, 1 << 16);
   if (lists && this->FragmentCapacity < wanted)
@@ -542,44 +654,193 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   }
 
   // Resolve pass: walk, integrate, composite over what is already drawn.
-  vtkShaderProgram* resolve = renWin->GetShaderCache()->ReadyShaderProgram(programs->Resolve);
-  if (!resolve)
+  this->Dispatches = 0;
+  this->Bands = 0;
+  if (!shaders.ResolveCS.empty())
   {
-    error = "the resolve-pass shaders did not compile";
-    return false;
+    if (useDepth)
+    {
+      this->DepthTexture->Activate();
+    }
+    const bool resolved = this->ResolveResumable(static_cast<ComputeProgram*>(programs->Resolve), width, height,
+      [&](vtkShaderProgram* program) {
+        prepare(program);
+        program->SetUniformi("UseDepthTexture", useDepth ? 1 : 0);
+        if (useDepth)
+        {
+          program->SetUniformi("DepthTexture", this->DepthTexture->GetTextureUnit());
+        }
+      },
+      error);
+    if (useDepth)
+    {
+      this->DepthTexture->Deactivate();
+    }
+    if (!resolved)
+    {
+      this->UnbindBuffers();
+      return false;
+    }
+    state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    vtkShaderProgram* composite = renWin->GetShaderCache()->ReadyShaderProgram(this->Composite);
+    if (!composite)
+    {
+      error = "the composite-pass shaders did not compile";
+      return false;
+    }
+    composite->SetUniform4f("Viewport", viewport);
+    glBindImageTexture(1, this->ResultTexture, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
+    glBindVertexArray(this->VertexArray);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glBindImageTexture(1, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
   }
-  prepare(resolve);
-  resolve->SetUniformi("UseDepthTexture", useDepth ? 1 : 0);
-  if (useDepth)
+  else
   {
-    this->DepthTexture->Activate();
-    resolve->SetUniformi("DepthTexture", this->DepthTexture->GetTextureUnit());
+    vtkShaderProgram* resolve = renWin->GetShaderCache()->ReadyShaderProgram(programs->Resolve);
+    if (!resolve)
+    {
+      error = "the resolve-pass shaders did not compile";
+      return false;
+    }
+    prepare(resolve);
+    resolve->SetUniformi("UseDepthTexture", useDepth ? 1 : 0);
+    if (useDepth)
+    {
+      this->DepthTexture->Activate();
+      resolve->SetUniformi("DepthTexture", this->DepthTexture->GetTextureUnit());
+    }
+    this->BindBuffers();
+    state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glBindVertexArray(this->VertexArray);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glBindVertexArray(0);
+    if (useDepth)
+    {
+      this->DepthTexture->Deactivate();
+    }
   }
-  this->BindBuffers();
-  state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  state->vtkglEnable(GL_BLEND);
-  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  glBindVertexArray(this->VertexArray);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-  glBindVertexArray(0);
-  if (useDepth)
-  {
-    this->DepthTexture->Deactivate();
-  }
+  this->ReadCounters();
+  this->UnbindBuffers();
+  vtkOpenGLStaticCheckErrorMacro("failed after the ray-casting passes");
+  return true;
+}
+
+void vtkHexVolumeRayCastPasses::ReadCounters()
+{
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[CountersBinding]);
   glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, sizeof(GLuint) * NumberOfCounters, this->Counters.data());
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
-  this->UnbindBuffers();
-  vtkOpenGLStaticCheckErrorMacro("failed after the ray-casting passes");
+}
+
+// The resolve as compute dispatches, band by band of rows (a band's ray states fit one
+// storage block). The first dispatch of a band starts every pixel's ray; each takes at
+// most kStepsPerDispatch steps and suspends the rays it has not finished, which the
+// next dispatch resumes, until none is left. The finished rays are in ResultTexture.
+bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, int width, int height,
+  const std::function<void(vtkShaderProgram*)>& prepare, std::string& error)
+{
+  const long long rowBytes = static_cast<long long>(kRayStateBytes) * width;
+  long long rows = height;
+  if (this->MaxStorageBlockSize > 0)
+  {
+    rows = std::max<long long>(1, std::min<long long>(height, this->MaxStorageBlockSize / rowBytes));
+  }
+  const size_t rays = static_cast<size_t>(rows) * static_cast<size_t>(width);
+  if (this->BufferBytes[RayStateBinding] < rays * kRayStateBytes)
+  {
+    this->UploadBuffer(RayStateBinding, nullptr, rays * kRayStateBytes);
+    this->UploadBuffer(ActiveRaysInBinding, nullptr, rays * sizeof(GLuint));
+    this->UploadBuffer(ActiveRaysOutBinding, nullptr, rays * sizeof(GLuint));
+  }
+  if (!this->Composite)
+  {
+    const std::string common = CommonDefinitions();
+    this->Composite = this->Context->GetShaderCache()->ReadyShaderProgram(
+      (common + vtkHexahedralRayCastResolveVS).c_str(), (common + vtkRayCastCompositeFS).c_str(), "");
+    if (!this->Composite)
+    {
+      error = "the composite-pass shaders did not compile";
+      return false;
+    }
+  }
+
+  // The window's shader cache must not take this program for the one it bound last.
+  this->Context->GetShaderCache()->ReleaseCurrentShader();
+  resolve->Use();
+  prepare(resolve);
+  resolve->SetUniformi("StepsPerDispatch", kStepsPerDispatch);
+  this->BindBuffers();
+  glBindImageTexture(1, this->ResultTexture, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  const GLuint zero = 0;
+  const GLintptr suspendedOffset = SuspendedRays * sizeof(GLuint);
+  auto dispatch = [&](GLuint groupsX, GLuint groupsY) {
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[CountersBinding]);
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, suspendedOffset, sizeof(GLuint), &zero);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    glDispatchCompute(groupsX, groupsY, 1);
+    ++this->Dispatches;
+    glMemoryBarrier(
+      GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    GLuint suspended = 0;
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[CountersBinding]);
+    glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, suspendedOffset, sizeof(GLuint), &suspended);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    return suspended;
+  };
+  // Every ray ends (its walks are bounded by MaxSteps, its crossings by the list), so
+  // this bound is only a guard against a shader that would not.
+  const int maxDispatches = 1 << 16;
+  bool finished = true;
+  for (long long first = 0; first < height; first += rows)
+  {
+    const int bandRows = static_cast<int>(std::min<long long>(rows, height - first));
+    const int band[2] = { static_cast<int>(first), bandRows };
+    resolve->SetUniform2i("Band", band);
+    resolve->SetUniformi("Resuming", 0);
+    ++this->Bands;
+    GLuint active = dispatch((width + 15) / 16, (bandRows + 15) / 16);
+    resolve->SetUniformi("Resuming", 1);
+    while (active > 0 && (finished = this->Dispatches < maxDispatches))
+    {
+      std::swap(this->Buffers[ActiveRaysInBinding], this->Buffers[ActiveRaysOutBinding]);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ActiveRaysInBinding, this->Buffers[ActiveRaysInBinding]);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ActiveRaysOutBinding, this->Buffers[ActiveRaysOutBinding]);
+      resolve->SetUniformi("ActiveRays", static_cast<int>(active));
+      active = dispatch((active + 255) / 256, 1);
+    }
+  }
+  glBindImageTexture(1, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  resolve->Unuse();
+  if (!finished)
+  {
+    error = "the resolve pass stopped after " + std::to_string(maxDispatches) + " dispatches with rays left";
+    return false;
+  }
   return true;
 }
 
 void vtkHexVolumeRayCastPasses::Release()
 {
   // Without a context (the window is gone) its objects went with it: forget the names.
-  // The programs belong to the window's shader cache, which releases them itself.
+  // The programs belong to the window's shader cache, which releases them itself,
+  // but for the compute programs, which are this object's.
+  for (auto& variant : this->Programs)
+  {
+    if (variant.second.Compute)
+    {
+      auto* compute = static_cast<ComputeProgram*>(variant.second.Resolve);
+      compute->Free(this->Context != nullptr);
+      compute->Delete();
+    }
+  }
   this->Programs.clear();
+  this->Composite = nullptr;
   if (this->Context)
   {
     for (GLuint b : this->Buffers)
@@ -589,9 +850,12 @@ void vtkHexVolumeRayCastPasses::Release()
         glDeleteBuffers(1, &b);
       }
     }
-    if (this->HeadTexture)
+    for (GLuint texture : { this->HeadTexture, this->ResultTexture })
     {
-      glDeleteTextures(1, &this->HeadTexture);
+      if (texture)
+      {
+        glDeleteTextures(1, &texture);
+      }
     }
     if (this->VertexArray)
     {
@@ -601,6 +865,8 @@ void vtkHexVolumeRayCastPasses::Release()
   }
   std::fill(std::begin(this->Buffers), std::end(this->Buffers), 0u);
   this->HeadTexture = 0;
+  this->ResultTexture = 0;
+  this->ResultSize[0] = this->ResultSize[1] = 0;
   this->VertexArray = 0;
   this->DepthTexture = nullptr;
   this->DepthColorTexture = nullptr;
@@ -646,6 +912,7 @@ std::string vtkHexVolumeRayCastPasses::ExpandShader(const char* source, const ch
     vtkShaderProgram::Substitute(s, tag, common);
   }
   vtkShaderProgram::Substitute(s, "//VTK::RayCastListCommon::Dec", vtkRayCastListCommon);
+  vtkShaderProgram::Substitute(s, "//VTK::RayCastResumeCommon::Dec", vtkRayCastResumeCommon);
   vtkShaderProgram::Substitute(s, "//VTK::HexVolumeNumerics::Dec", vtkHexVolumeNumericsGLSL);
   return s;
 }

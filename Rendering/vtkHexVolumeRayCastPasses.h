@@ -58,6 +58,9 @@ public:
     FragmentsBinding = 7,
     CountersBinding = 8,
     TableBinding = 9, // a table built from the transfer function (control points, ...)
+    RayStateBinding = 10,      // resumable resolve: the suspended rays' state,
+    ActiveRaysInBinding = 11,  // the rays a dispatch resumes,
+    ActiveRaysOutBinding = 12, // and those it suspends
     NumberOfBindings
   };
 
@@ -72,14 +75,26 @@ public:
     TruncatedPixels,
     StepLimitHits,
     CellSegments,
+    SuspendedRays, // rays the last dispatch of a resumable resolve left to the next
     NumberOfCounters
   };
 
-  /// A mapper's shader sources, expanded once (ExpandShader), without `#version`.
+  /**
+   * A mapper's shader sources, expanded once (ExpandShader), without `#version`. With
+   * a ResolveCS the resolve pass is resumable compute dispatches (see Render()), and
+   * ResolveVS/ResolveFS are not used.
+   */
   struct Shaders
   {
-    std::string BoundaryVS, BoundaryGS, BoundaryFS, ResolveVS, ResolveFS;
+    std::string BoundaryVS, BoundaryGS, BoundaryFS, ResolveVS, ResolveFS, ResolveCS;
   };
+
+  /// The bytes of state a resumable resolve keeps per ray (RayStateBinding).
+  static constexpr int kRayStateBytes = 80;
+  /// Steps (cells walked, crossings looked at) one invocation of a resumable resolve
+  /// takes before it suspends its ray: well below llvmpipe's limit of 65535 loop
+  /// iterations per invocation, and short enough for any GPU watchdog.
+  static constexpr int kStepsPerDispatch = 256;
 
   /**
    * A shader source with the declarations every pass shares substituted in
@@ -187,6 +202,10 @@ public:
     std::string& error);
   /// Programs linked so far (one per shader variant seen since the context was set).
   int GetNumberOfPrograms() const { return static_cast<int>(this->Programs.size()); }
+  /// Dispatches of the resumable resolve in the last Render() (0 without one), and
+  /// the bands of rows the viewport was resolved in.
+  int GetNumberOfDispatches() const { return this->Dispatches; }
+  int GetNumberOfBands() const { return this->Bands; }
 
   /// Counters read back after the last Render().
   const std::array<unsigned int, NumberOfCounters>& GetCounters() const { return this->Counters; }
@@ -201,14 +220,19 @@ public:
 
 private:
   class ResourceCallback;
+  class ComputeProgram;
   struct ProgramPair
   {
     vtkShaderProgram* Boundary = nullptr;
     vtkShaderProgram* Resolve = nullptr;
+    bool Compute = false; // Resolve is a ComputeProgram, this object's (not the cache's)
   };
   bool ReadyPrograms(const Shaders& shaders, const std::string& definitions, ProgramPair*& programs,
     std::string& error);
 
+  bool ResolveResumable(ComputeProgram* resolve, int width, int height,
+    const std::function<void(vtkShaderProgram*)>& prepare, std::string& error);
+  void ReadCounters();
   void CaptureDepth(int x0, int y0, int width, int height);
   void ReleaseDepth();
   void BindBuffers();
@@ -222,6 +246,11 @@ private:
   size_t BufferBytes[NumberOfBindings] = {};
   unsigned int HeadTexture = 0;
   int HeadSize[2] = { 0, 0 };
+  unsigned int ResultTexture = 0; // resumable resolve: the finished rays, rgba32f
+  int ResultSize[2] = { 0, 0 };
+  vtkShaderProgram* Composite = nullptr; // owned by the window's shader cache
+  int Dispatches = 0;
+  int Bands = 0;
   unsigned int VertexArray = 0;
   vtkSmartPointer<vtkTextureObject> DepthTexture;
   vtkSmartPointer<vtkTextureObject> DepthColorTexture;

@@ -15,10 +15,10 @@
 #include "vtkHexahedralRayCastBoundaryGS.h"
 #include "vtkHexahedralRayCastBoundaryVS.h"
 #include "vtkHexahedralRayCastCommon.h"
-#include "vtkHexahedralRayCastResolveFS.h"
-#include "vtkHexahedralRayCastResolveVS.h"
+#include "vtkHexahedralRayCastResolveCS.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -38,12 +38,43 @@ enum Binding
   ScalarsBinding
 };
 
-// Flags packed into the point ids of a cell (ids keep the low 30 bits).
-constexpr uint32_t kInvertedBit = 0x80000000u;   // first id: left-handed ordering
-constexpr uint32_t kDegenerateBit = 0x40000000u; // first id: no volume
-constexpr uint32_t kCollapsedBit = 0x80000000u;  // second id: an edge collapsed
-constexpr uint32_t kIdMask = 0x3FFFFFFFu;
+// A cell's facts, prepared at upload so that no step of the walk recomputes them: 4 bits
+// in the top of each of its 8 point ids (bits 4k..4k+3 of the shader's Cell.Code are
+// word k's). Word f < 6: face f's canonical order (first corner, reversed) and whether
+// it has a repeated corner; words 6 and 7: orientation and collapse.
+constexpr int kIdBits = 28;
+constexpr uint32_t kIdMask = (1u << kIdBits) - 1u;
+constexpr uint32_t kFaceReversed = 4u;        // in a face's 4 bits
+constexpr uint32_t kFaceRepeatedCorner = 8u;  // in a face's 4 bits
+constexpr uint32_t kInvertedBit = 1u << 24;   // of the code: left-handed ordering
+constexpr uint32_t kDegenerateBit = 1u << 25; // no volume
+constexpr uint32_t kCollapsedBit = 1u << 28;  // an edge collapsed
 constexpr vtkIdType kMaxPoints = vtkIdType(kIdMask) + 1;
+
+// The 32 bits of facts of a cell (its corner ids in vtkHexahedron order).
+uint32_t CellCode(const vtkIdType ids[8], int orientation)
+{
+  uint32_t code = 0;
+  for (int f = 0; f < 6; ++f)
+  {
+    vtkIdType face[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      face[k] = ids[hvn::kHexFaces[f][k]];
+    }
+    std::array<int, 4> order;
+    bool reversed = false;
+    vtkHexahedralMesh::CanonicalFace(face, order, reversed);
+    const bool repeated = face[0] == face[1] || face[1] == face[2] || face[2] == face[3] || face[3] == face[0] ||
+      face[0] == face[2] || face[1] == face[3];
+    const uint32_t facts =
+      static_cast<uint32_t>(order[0]) | (reversed ? kFaceReversed : 0u) | (repeated ? kFaceRepeatedCorner : 0u);
+    code |= facts << (4 * f);
+  }
+  code |= orientation < 0 ? kInvertedBit : (orientation == 0 ? kDegenerateBit : 0u);
+  code |= hvn::HasCollapsedEdge(ids) ? kCollapsedBit : 0u;
+  return code;
+}
 
 std::string ExpandShader(const char* source)
 {
@@ -87,8 +118,7 @@ vtkHexahedralRayCastMapper::vtkHexahedralRayCastMapper()
   : Impl(new Internals)
 {
   this->SetShaderSources(ExpandShader(vtkHexahedralRayCastBoundaryVS), ExpandShader(vtkHexahedralRayCastBoundaryGS),
-    ExpandShader(vtkHexahedralRayCastBoundaryFS), ExpandShader(vtkHexahedralRayCastResolveVS),
-    ExpandShader(vtkHexahedralRayCastResolveFS));
+    ExpandShader(vtkHexahedralRayCastBoundaryFS), "", "", ExpandShader(vtkHexahedralRayCastResolveCS));
 }
 
 vtkHexahedralRayCastMapper::~vtkHexahedralRayCastMapper() = default;
@@ -134,8 +164,11 @@ bool vtkHexahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   }
   for (vtkIdType c = 0; c < numCells; ++c)
   {
-    cellData[8 * c] |= orientation[c] < 0 ? kInvertedBit : (orientation[c] == 0 ? kDegenerateBit : 0u);
-    cellData[8 * c + 1] |= hvn::HasCollapsedEdge(&cellPoints[8 * c]) ? kCollapsedBit : 0u;
+    const uint32_t code = CellCode(&cellPoints[8 * c], orientation[c]);
+    for (int k = 0; k < 8; ++k)
+    {
+      cellData[8 * c + k] |= ((code >> (4 * k)) & 15u) << kIdBits;
+    }
   }
   // Neighbour and the face by which it is entered; collapsed faces have neither.
   const std::vector<signed char>& neighborFaces = mesh->GetNeighborFaces();
@@ -203,6 +236,9 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   d += Passes::Define("HV_INVERTED_BIT", HexLiteral(kInvertedBit));
   d += Passes::Define("HV_DEGENERATE_BIT", HexLiteral(kDegenerateBit));
   d += Passes::Define("HV_COLLAPSED_BIT", HexLiteral(kCollapsedBit));
+  d += Passes::Define("HV_FACE_REVERSED", HexLiteral(kFaceReversed));
+  d += Passes::Define("HV_FACE_REPEATED_CORNER", HexLiteral(kFaceRepeatedCorner));
+  d += Passes::Define("HV_ID_BITS", kIdBits);
   d += Passes::Define("HV_ID_MASK", HexLiteral(kIdMask));
   d += Passes::Define("HV_QUADRATURE", QUADRATURE);
   d += Passes::Define("HV_ADAPTIVE_LINEAR", ADAPTIVE_LINEAR);

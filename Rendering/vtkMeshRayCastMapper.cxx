@@ -69,9 +69,10 @@ vtkMeshRayCastMapper::~vtkMeshRayCastMapper()
 }
 
 void vtkMeshRayCastMapper::SetShaderSources(const std::string& boundaryVS, const std::string& boundaryGS,
-  const std::string& boundaryFS, const std::string& resolveVS, const std::string& resolveFS)
+  const std::string& boundaryFS, const std::string& resolveVS, const std::string& resolveFS,
+  const std::string& resolveCS)
 {
-  this->Base->Shaders = Passes::Shaders{ boundaryVS, boundaryGS, boundaryFS, resolveVS, resolveFS };
+  this->Base->Shaders = Passes::Shaders{ boundaryVS, boundaryGS, boundaryFS, resolveVS, resolveFS, resolveCS };
 }
 
 vtkHexVolumeRayCastPasses& vtkMeshRayCastMapper::GetPasses()

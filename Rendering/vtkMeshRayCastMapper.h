@@ -150,9 +150,11 @@ protected:
   ///@}
 
   /// The shader sources, expanded (vtkHexVolumeRayCastPasses::ExpandShader) once by
-  /// the subclass's constructor; an empty boundary fragment shader: no boundary pass.
+  /// the subclass's constructor; an empty boundary fragment shader: no boundary pass; a
+  /// resolve compute shader: the resumable resolve (vtkHexVolumeRayCastPasses::Render).
   void SetShaderSources(const std::string& boundaryVS, const std::string& boundaryGS,
-    const std::string& boundaryFS, const std::string& resolveVS, const std::string& resolveFS);
+    const std::string& boundaryFS, const std::string& resolveVS, const std::string& resolveFS,
+    const std::string& resolveCS = std::string());
   /// The passes, for uploads (binding points of vtkHexVolumeRayCastPasses).
   vtkHexVolumeRayCastPasses& GetPasses();
   /// Whether a buffer of `bytes` fits (GL limit and MaximumBufferSize); an error

@@ -85,7 +85,7 @@ public:
   vtkNew<vtkPreIntegrationTable3D> Table;
   vtkHexVolumeRayCastPasses Passes;
   vtkHexVolumeRayCastPasses::Shaders Shaders{ "", "", "", ExpandShader(vtkHexahedralRayCastResolveVS),
-    ExpandShader(vtkRegularGridRayCastFS) };
+    ExpandShader(vtkRegularGridRayCastFS), "" };
   // The grid and the 3D table as 3D textures, sampled with the hardware's trilinear filter.
   vtkSmartPointer<vtkTextureObject> GridTexture;
   vtkSmartPointer<vtkTextureObject> TableTexture;

@@ -43,8 +43,8 @@ set(_hv_shader_sources)
 set(_hv_shader_headers)
 foreach (_hv_shader IN ITEMS
     vtkHexahedralRayCastBoundaryFS vtkHexahedralRayCastBoundaryGS vtkHexahedralRayCastBoundaryVS
-    vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveFS vtkHexahedralRayCastResolveVS
-    vtkRayCastListCommon vtkTetrahedralRayCastBoundaryFS vtkTetrahedralRayCastBoundaryVS
+    vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveCS vtkHexahedralRayCastResolveVS
+    vtkRayCastCompositeFS vtkRayCastListCommon vtkRayCastResumeCommon vtkTetrahedralRayCastBoundaryFS vtkTetrahedralRayCastBoundaryVS
     vtkTetrahedralRayCastCommon vtkTetrahedralRayCastResolveFS vtkRegularGridRayCastFS)
   vtk_encode_string(
     INPUT         "${_hv_root}/Rendering/glsl/${_hv_shader}.glsl"

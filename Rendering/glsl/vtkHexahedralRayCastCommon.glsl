@@ -3,10 +3,13 @@
 // Mesh data (uploaded once, std430 shader storage), model coordinates relative to the
 // mesh centre:
 layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float Points[]; };
-// 8 point ids per cell; in the first id, HV_INVERTED_BIT marks a cell written with
-// left-handed ordering and HV_DEGENERATE_BIT a cell of zero volume; in the second,
-// HV_COLLAPSED_BIT a cell with a collapsed edge (a wedge, pyramid or tetrahedron
-// written as a hexahedron).
+// 8 point ids per cell (the low HV_ID_BITS of each word); the top bits of the 8 words
+// are the cell's facts, prepared at upload (word k gives bits 4k..4k+3 of Cell.Code):
+// for face f < 6 (word f) the first corner of its canonical order (2 bits), whether
+// that order runs against the cell's (HV_FACE_REVERSED) and whether the face has a
+// repeated corner (HV_FACE_REPEATED_CORNER); then HV_INVERTED_BIT (left-handed
+// ordering), HV_DEGENERATE_BIT (no volume) and HV_COLLAPSED_BIT (an edge collapsed: a
+// wedge, pyramid or tetrahedron written as a hexahedron).
 layout(std430, binding = HV_CELLS_BINDING) readonly buffer CellsBuffer { uint Cells[]; };
 // 6 per cell: (neighbour << 3) | neighbour's face, or -1 on the boundary.
 layout(std430, binding = HV_NEIGHBORS_BINDING) readonly buffer NeighborsBuffer { int Neighbors[]; };
@@ -27,6 +30,7 @@ struct Cell
 {
   uint Ids[8];
   vec3 X[8];
+  uint Code;         // the facts of the top bits
   float Orientation; // +1, -1 (left-handed), 0 (no volume)
   bool Collapsed;    // an edge collapsed to a point
 };
@@ -34,15 +38,17 @@ struct Cell
 Cell LoadCell(uint cell)
 {
   Cell c;
-  uint first = Cells[8u * cell];
-  c.Orientation = (first & HV_DEGENERATE_BIT) != 0u ? 0.0 : ((first & HV_INVERTED_BIT) != 0u ? -1.0 : 1.0);
-  c.Collapsed = (Cells[8u * cell + 1u] & HV_COLLAPSED_BIT) != 0u;
+  c.Code = 0u;
   for (int k = 0; k < 8; ++k)
   {
-    uint id = Cells[8u * cell + uint(k)] & HV_ID_MASK;
+    uint word = Cells[8u * cell + uint(k)];
+    uint id = word & HV_ID_MASK;
+    c.Code |= (word >> HV_ID_BITS) << (4 * k);
     c.Ids[k] = id;
     c.X[k] = vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
   }
+  c.Orientation = (c.Code & HV_DEGENERATE_BIT) != 0u ? 0.0 : ((c.Code & HV_INVERTED_BIT) != 0u ? -1.0 : 1.0);
+  c.Collapsed = (c.Code & HV_COLLAPSED_BIT) != 0u;
   return c;
 }
 
@@ -60,48 +66,25 @@ vec3 PickCorner(int k, vec3 x0, vec3 x1, vec3 x2, vec3 x3)
   return k == 0 ? x0 : (k == 1 ? x1 : (k == 2 ? x2 : x3));
 }
 
-uint PickId(int k, uint i0, uint i1, uint i2, uint i3)
+// The face from its corners in the cell's order and its facts (4 bits of Cell.Code).
+// The corners are picked by selection, not by indexing with the rotation: with a
+// constant face (NextCrossing) every index is a constant, and no local array is ever
+// indexed by a variable. Drivers keep such arrays in per-lane scratch memory (and
+// llvmpipe's compute shaders, which run as coroutines, keep them in the coroutine
+// frame), which makes every other access to them slow too.
+Face MakeFace(int face, uint facts, vec3 x0, vec3 x1, vec3 x2, vec3 x3)
 {
-  return k == 0 ? i0 : (k == 1 ? i1 : (k == 2 ? i2 : i3));
-}
-
-// The corners are picked by selection, not by indexing with the rotation: where `face`
-// is a constant (NextCrossing) every index below is one, and the cell's arrays stay in
-// registers instead of being gathered from scratch memory per lane.
-Face CellFace(Cell c, int face)
-{
-  int c0 = kHexFaces[4 * face];
-  int c1 = kHexFaces[4 * face + 1];
-  int c2 = kHexFaces[4 * face + 2];
-  int c3 = kHexFaces[4 * face + 3];
-  uint i0 = c.Ids[c0];
-  uint i1 = c.Ids[c1];
-  uint i2 = c.Ids[c2];
-  uint i3 = c.Ids[c3];
-  int first = 0;
-  uint smallest = i0;
-  if (i1 < smallest)
-  {
-    first = 1;
-    smallest = i1;
-  }
-  if (i2 < smallest)
-  {
-    first = 2;
-    smallest = i2;
-  }
-  if (i3 < smallest)
-  {
-    first = 3;
-  }
   Face f;
-  f.Reversed = PickId((first + 3) & 3, i0, i1, i2, i3) < PickId((first + 1) & 3, i0, i1, i2, i3);
+  int first = int(facts & 3u);
+  f.Reversed = (facts & HV_FACE_REVERSED) != 0u;
   int stride = f.Reversed ? 3 : 1;
-  vec3 x0 = c.X[c0], x1 = c.X[c1], x2 = c.X[c2], x3 = c.X[c3];
-  vec3 p0 = CornerParametric(c0), p1 = CornerParametric(c1), p2 = CornerParametric(c2), p3 = CornerParametric(c3);
   int k1 = (first + stride) & 3;
   int k2 = (first + 2) & 3;
   int k3 = (first + 3 * stride) & 3;
+  vec3 p0 = CornerParametric(kHexFaces[4 * face]);
+  vec3 p1 = CornerParametric(kHexFaces[4 * face + 1]);
+  vec3 p2 = CornerParametric(kHexFaces[4 * face + 2]);
+  vec3 p3 = CornerParametric(kHexFaces[4 * face + 3]);
   f.Q[0] = PickCorner(first, x0, x1, x2, x3);
   f.Q[1] = PickCorner(k1, x0, x1, x2, x3);
   f.Q[2] = PickCorner(k2, x0, x1, x2, x3);
@@ -113,18 +96,45 @@ Face CellFace(Cell c, int face)
   return f;
 }
 
+uint FaceFacts(uint code, int face)
+{
+  return (code >> (4 * face)) & 15u;
+}
+
+// Face `face` of a loaded cell; `face` must be a constant where speed matters (above).
+Face CellFace(Cell c, int face)
+{
+  return MakeFace(face, FaceFacts(c.Code, face), c.X[kHexFaces[4 * face]], c.X[kHexFaces[4 * face + 1]],
+    c.X[kHexFaces[4 * face + 2]], c.X[kHexFaces[4 * face + 3]]);
+}
+
+// Face `face` of cell `cell` read from the mesh buffers, for a face known only at run
+// time (an entry from the crossing list, a collapsed cell's entry face).
+Face LoadFace(uint cell, int face)
+{
+  vec3 x[4];
+  for (int k = 0; k < 4; ++k)
+  {
+    uint id = Cells[8u * cell + uint(kHexFaces[4 * face + k])] & HV_ID_MASK;
+    x[k] = vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
+  }
+  return MakeFace(face, Cells[8u * cell + uint(face)] >> HV_ID_BITS, x[0], x[1], x[2], x[3]);
+}
+
+// The parametric point at (u, v) of a face known only at run time: only the corners'
+// parametric coordinates (constants) and the rotation are needed.
+vec3 FaceParametricAt(uint code, int face, vec2 uv)
+{
+  Face f = MakeFace(face, FaceFacts(code, face), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
+  return BilinearPatchPoint(f.P[0], f.P[1], f.P[2], f.P[3], uv.x, uv.y);
+}
+
 // Whether face `face` of a cell has a repeated corner (a triangle of a wedge, pyramid
 // or tetrahedron written as a hexahedron): the canonical order of such a face need not
 // agree between the two cells sharing it.
-bool FaceHasRepeatedCorner(Cell c, int face)
+bool FaceHasRepeatedCorner(uint code, int face)
 {
-  uint ids[4];
-  for (int k = 0; k < 4; ++k)
-  {
-    ids[k] = c.Ids[kHexFaces[4 * face + k]];
-  }
-  return ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[3] || ids[3] == ids[0] || ids[0] == ids[2] ||
-    ids[1] == ids[3];
+  return (FaceFacts(code, face) & HV_FACE_REPEATED_CORNER) != 0u;
 }
 
 int IntersectFace(vec3 o, vec3 d, Face f, out vec3 hit0, out vec3 hit1)

@@ -82,6 +82,75 @@ int SortedCrossings(ivec2 pixel, out float crossingT[kMaxCrossings], out uint cr
   return n;
 }
 
+// The crossings of a list node (1-based).
+float CrossingT(uint node)
+{
+  return uintBitsToFloat(Fragments[3u * (node - 1u)]);
+}
+
+uint CrossingCellFace(uint node)
+{
+  return Fragments[3u * (node - 1u) + 1u] & ~kEnteringBit;
+}
+
+bool CrossingEnters(uint node)
+{
+  return (Fragments[3u * (node - 1u) + 1u] & kEnteringBit) != 0u;
+}
+
+uint CrossingNext(uint node)
+{
+  return Fragments[3u * (node - 1u) + 2u];
+}
+
+// A resumable resolve keeps no sorted copy of a list: it takes the crossings in the
+// order of (t, node) by scanning for the one after the last it looked at. Lists are
+// short (2 crossings on a convex mesh), and nothing is sorted in local arrays, which
+// some drivers (llvmpipe's compute shaders) keep in slow per-lane scratch memory.
+// Returns the node after (lastT, lastNode) with t >= tMin (an entry when
+// `enteringOnly`), 0 if none. At most kMaxScannedCrossings nodes are looked at.
+const int kMaxScannedCrossings = 4096;
+const float kBeforeAllCrossings = -3.0e38;
+
+uint CrossingAfter(uint head, float lastT, uint lastNode, float tMin, bool enteringOnly)
+{
+  uint best = 0u;
+  float bestT = 3.0e38;
+  uint node = head;
+  for (int i = 0; i < kMaxScannedCrossings && node != 0u; ++i)
+  {
+    uint base = 3u * (node - 1u);
+    float t = uintBitsToFloat(Fragments[base]);
+    bool entering = (Fragments[base + 1u] & kEnteringBit) != 0u;
+    bool after = t > lastT || (t == lastT && node > lastNode);
+    bool before = t < bestT || (t == bestT && node < best);
+    if (after && before && t >= tMin && (entering || !enteringOnly))
+    {
+      best = node;
+      bestT = t;
+    }
+    node = Fragments[base + 2u];
+  }
+  return best;
+}
+
+// The length of a list, counted up to kMaxScannedCrossings (a longer one is counted as
+// truncated).
+int CountCrossings(uint head)
+{
+  int n = 0;
+  uint node = head;
+  for (; n < kMaxScannedCrossings && node != 0u; ++n)
+  {
+    node = CrossingNext(node);
+  }
+  if (node != 0u)
+  {
+    atomicAdd(Counters[HV_COUNTER_TRUNCATED_PIXELS], 1u);
+  }
+  return n;
+}
+
 uniform sampler2D DepthTexture;
 uniform int UseDepthTexture;
 

@@ -1,0 +1,540 @@
+// Resolve pass (compute): per pixel, sort the boundary crossings, then for every entry
+// into the mesh walk the ray from cell to cell through the face adjacency (exit =
+// nearest bilinear-patch hit beyond the entry), integrating each cell segment, until the
+// ray leaves the mesh; the next entry beyond that point continues it (non-convex
+// meshes). A ray whose first crossing leaves the mesh starts inside it (camera or near
+// plane inside): its first cell is found by walking back from that crossing.
+//
+// The walk is resumable: an invocation takes at most StepsPerDispatch steps (cells
+// walked, cells walked back, crossings looked at), then saves its ray (RayState) and
+// lists it for the next dispatch; vtkHexVolumeRayCastPasses dispatches again until no
+// ray is left. No invocation runs long enough for a driver's loop limiter or a GPU
+// watchdog to cut it off, whatever the mesh size (docs/hexahedral-ray-casting.md).
+
+//VTK::HexahedralRayCastCommon::Dec
+//VTK::RayCastResumeCommon::Dec
+
+uniform float MinimumTransmittance;
+uniform float CrossingTolerance;
+
+// The scalar field of a cell along the ray from t0 (parametric p0) to t1 (p1), as a
+// cubic in lambda = (t - t0) / (t1 - t0): along the straight parametric segment, or in
+// a collapsed cell through samples at lambda = 1/3, 2/3 mapped back to the cell.
+bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, out vec4 cubic)
+{
+  if (CellScalars != 0)
+  {
+    float s = Scalars[cell];
+    cubic = vec4(s, 0.0, 0.0, 0.0);
+    return !(isnan(s) || isinf(s));
+  }
+  float f[8];
+  bool finite = true;
+  for (int k = 0; k < 8; ++k)
+  {
+    f[k] = Scalars[c.Ids[k]];
+    finite = finite && !(isnan(f[k]) || isinf(f[k]));
+  }
+  float a[8];
+  TrilinearCoefficients(f, a);
+  cubic = CubicAlongSegment(a, p0, p1 - p0);
+  if (c.Collapsed)
+  {
+    vec3 ax[8];
+    TrilinearCoefficientsVec(c.X, ax);
+    float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+    float samples[4];
+    samples[0] = cubic.x;
+    samples[3] = EvaluateTrilinear(a, p1);
+    for (int k = 1; k < 3; ++k)
+    {
+      float lambda = float(k) / 3.0;
+      vec3 p;
+      bool found = InvertTrilinear(ax, o + mix(t0, t1, lambda) * d, mix(p0, p1, lambda), 8, 1e-5, 1e-6 * size, p);
+      samples[k] = found ? EvaluateTrilinear(a, clamp(p, 0.0, 1.0)) : EvaluateCubic(cubic, lambda);
+    }
+    cubic = CubicThroughSamples(samples);
+  }
+  return finite;
+}
+
+// Nearest crossing out of the cell beyond t0 (forward), or into it before t0
+// (backward). Crossings within CrossingTolerance of t0 count (a ray through an edge
+// may hit the next face a rounding error before t0); the direction test (leaving
+// forward, entering backward) keeps them from sending the ray back. The face the ray
+// came through counts only for its other hit: a curved face can be crossed twice.
+// If nothing qualifies, the nearest crossing in the right direction on the wrong side
+// of t0 is taken, clamped to t0: a ray that only grazes an edge of the cell leaves
+// where it entered, give or take rounding. "Wrong side" means within 1e3
+// CrossingTolerance, and within 1% of the cell's own extent along the ray, so that in
+// tiny cells it cannot reach back to a face the ray crossed earlier. `strict` (a ray
+// stalled at an edge, see Traverse) counts only crossings beyond t0 + CrossingTolerance
+// and takes no fallback. Returns the face, or -1.
+// The running choice of NextCrossing: the best crossing so far and the fallback.
+struct CrossingChoice
+{
+  vec3 Best; // (t, u, v)
+  int BestIndex;
+  vec3 BestParametric; // the hit in the cell's parametric coordinates
+  vec3 Fallback;
+  int FallbackIndex;
+  vec3 FallbackParametric;
+};
+
+void ConsiderHit(inout CrossingChoice choice, vec3 h, int f, Face face, float outward, float slack, int entryFace,
+  vec3 d, float t0, bool forward, float fallbackWindow)
+{
+  float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
+  if (!(forward ? facing >= 0.0 : facing <= 0.0))
+  {
+    return;
+  }
+  bool candidate =
+    forward ? (h.x >= t0 - slack && h.x < choice.Best.x) : (h.x <= t0 + slack && h.x > choice.Best.x);
+  if (candidate)
+  {
+    choice.Best = h;
+    choice.BestIndex = f;
+    choice.BestParametric = FaceParametric(face, h.yz);
+  }
+  else if (f != entryFace && (forward ? h.x > choice.Fallback.x : h.x < choice.Fallback.x) &&
+    abs(h.x - t0) <= fallbackWindow)
+  {
+    choice.Fallback = h;
+    choice.FallbackIndex = f;
+    choice.FallbackParametric = FaceParametric(face, h.yz);
+  }
+}
+
+// One face of NextCrossing; called with a constant `f` for each face, so that the
+// face's corners are registers (see CellFace).
+void ConsiderFace(inout CrossingChoice choice, Cell c, int f, int entryFace, vec3 o, vec3 d, float t0,
+  bool forward, bool strict, float fallbackWindow)
+{
+  Face face = CellFace(c, f);
+  vec3 hit0, hit1;
+  int n = IntersectFace(o, d, face, hit0, hit1);
+  float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
+  float slack = (f == entryFace || strict) ? -CrossingTolerance : CrossingTolerance;
+  if (n > 0)
+  {
+    ConsiderHit(choice, hit0, f, face, outward, slack, entryFace, d, t0, forward, fallbackWindow);
+  }
+  if (n > 1)
+  {
+    ConsiderHit(choice, hit1, f, face, outward, slack, entryFace, d, t0, forward, fallbackWindow);
+  }
+}
+
+int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, bool strict, out vec3 best,
+  out vec3 bestParametric)
+{
+  float extent = (length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1])) / max(length(d), 1e-30);
+  float fallbackWindow = strict ? -1.0 : min(1e3 * CrossingTolerance, max(1e-2 * extent, 16.0 * CrossingTolerance));
+  CrossingChoice choice;
+  choice.BestIndex = -1;
+  choice.FallbackIndex = -1;
+  choice.Fallback = vec3(forward ? -1e30 : 1e30, 0.0, 0.0);
+  choice.Best = vec3(forward ? 1e30 : -1e30, 0.0, 0.0);
+  ConsiderFace(choice, c, 0, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 1, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 2, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 3, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 4, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 5, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  best = choice.Best;
+  bestParametric = choice.BestParametric;
+  int bestIndex = choice.BestIndex;
+  if (bestIndex < 0 && choice.FallbackIndex >= 0)
+  {
+    best = choice.Fallback;
+    bestIndex = choice.FallbackIndex;
+    bestParametric = choice.FallbackParametric;
+  }
+  if (bestIndex >= 0)
+  {
+    best.x = forward ? max(best.x, t0) : min(best.x, t0);
+  }
+  return bestIndex;
+}
+
+// Whether the ray really runs inside the cell between t0 and t1: the boundary pass
+// accepts a patch hit a little outside the patch (so that rays through an edge are
+// not lost), which at a silhouette edge means a ray that passes just outside the mesh.
+// The midpoint of such a segment maps outside the parametric cube.
+bool InsideCell(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1)
+{
+  vec3 a[8];
+  TrilinearCoefficientsVec(c.X, a);
+  vec3 x = o + 0.5 * (t0 + t1) * d;
+  float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+  vec3 p;
+  InvertTrilinear(a, x, 0.5 * (p0 + p1), 8, 1e-5, 1e-6 * size, p);
+  return all(greaterThanEqual(p, vec3(-1e-3))) && all(lessThanEqual(p, vec3(1.0 + 1e-3)));
+}
+
+// A ray between dispatches: where it is and what it has gathered.
+const uint kPhaseLocate = 1u; // walking back to the cell of the ray origin
+const uint kPhaseSeek = 2u;   // looking for the next entry in the crossing list
+const uint kPhaseWalk = 3u;   // walking and integrating through the mesh
+const uint kPhaseDone = 4u;
+
+struct Ray
+{
+  uint Phase;
+  uint Cell;
+  int EntryFace;    // face the walk entered Cell by (-1: at P0 inside it)
+  vec2 EntryUV;     // where, in the face's canonical (u, v)
+  float T0;         // ray parameter of the walk's position
+  vec3 P0;          // its parametric coordinates in Cell, when EntryFace < 0 or Steps == 0
+  int Stalled;      // steps without progress in t in a row (see WalkStep)
+  uint Steps;       // steps of this walk (or walk back)
+  uint LastNode;    // the crossing looked at last (1-based list node; 0: none yet),
+  float LastT;      // and its t: the next is the one after it in (t, node) order
+  float TCurrent;   // how far the ray has been integrated
+  float TFirst;     // t of the first crossing (LOCATE: candidates within tolerance of it)
+  PieceResult Acc;
+};
+
+// RayState layout (std430, kRayStateVectors vec4 per ray).
+const uint kRayStateVectors = 5u;
+
+Ray LoadRay(uint index)
+{
+  uint base = kRayStateVectors * index;
+  vec4 a = RayState[base];
+  vec4 e = RayState[base + 1u];
+  vec4 w = RayState[base + 2u];
+  uvec4 ids = floatBitsToUint(RayState[base + 3u]);
+  vec4 l = RayState[base + 4u];
+  Ray r;
+  r.Acc.Color = a.rgb;
+  r.Acc.Transmittance = a.a;
+  r.P0 = e.xyz;
+  r.T0 = e.w;
+  r.EntryUV = w.xy;
+  r.TCurrent = w.z;
+  r.TFirst = w.w;
+  r.Cell = ids.x;
+  r.LastNode = ids.y;
+  r.LastT = l.x;
+  r.Phase = ids.z & 7u;
+  r.EntryFace = int((ids.z >> 3) & 7u) - 1;
+  r.Stalled = int(ids.z >> 8);
+  r.Steps = ids.w;
+  return r;
+}
+
+void StoreRay(uint index, Ray r)
+{
+  uint base = kRayStateVectors * index;
+  RayState[base] = vec4(r.Acc.Color, r.Acc.Transmittance);
+  RayState[base + 1u] = vec4(r.P0, r.T0);
+  RayState[base + 2u] = vec4(r.EntryUV, r.TCurrent, r.TFirst);
+  uint phaseFaceStalled = r.Phase | (uint(r.EntryFace + 1) << 3) | (uint(r.Stalled) << 8);
+  RayState[base + 3u] = uintBitsToFloat(uvec4(r.Cell, r.LastNode, phaseFaceStalled, r.Steps));
+  RayState[base + 4u] = vec4(r.LastT, 0.0, 0.0, 0.0);
+}
+
+const int kMaxStalledSteps = 64;
+
+// Look at the crossings from the first again.
+void ForgetCrossings(inout Ray r)
+{
+  r.LastNode = 0u;
+  r.LastT = kBeforeAllCrossings;
+}
+uint CellSegments = 0u; // cells this invocation walked, summed into Counters once
+
+// Start a walk in `cell` at (t0, p0), entered through `entryFace` (-1: p0 is inside).
+void BeginWalk(inout Ray r, uint cell, int entryFace, float t0, vec3 p0)
+{
+  r.Phase = kPhaseWalk;
+  r.Cell = cell;
+  r.EntryFace = entryFace;
+  r.T0 = t0;
+  r.P0 = p0;
+  r.Stalled = 0;
+  r.Steps = 0u;
+}
+
+// The walk is over at tEnd: look for the next entry beyond it, or stop.
+void EndWalk(inout Ray r, float tEnd, float tMax)
+{
+  r.TCurrent = tEnd;
+  r.Phase = (r.TCurrent < tMax && r.Acc.Transmittance > MinimumTransmittance) ? kPhaseSeek : kPhaseDone;
+}
+
+// One step of the walk: integrate the segment through the current cell and move to the
+// next. The walk ends (EndWalk) when the ray leaves the mesh, reaches tMax, becomes
+// opaque, or is lost.
+void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
+{
+  if (r.Steps >= uint(MaxSteps))
+  {
+    atomicAdd(Counters[HV_COUNTER_STEP_LIMIT_HITS], 1u);
+    EndWalk(r, r.T0, tMax);
+    return;
+  }
+  // A ray through an edge shared by several cells can be handed round the edge at one
+  // t; after a few such steps only crossings beyond t0 count, which one cell round the
+  // edge (the one the ray enters) has. Without end: the walk is given up (lost).
+  if (r.Stalled > kMaxStalledSteps)
+  {
+    atomicAdd(Counters[HV_COUNTER_LOST_RAYS], 1u);
+    EndWalk(r, r.T0, tMax);
+    return;
+  }
+  ++CellSegments;
+  uint cell = r.Cell;
+  float t0 = r.T0;
+  Cell c = LoadCell(cell);
+  vec3 p0 = r.P0;
+  if (r.Steps > 0u)
+  {
+    // The shared face in canonical order gives the same (u, v) from both sides. A
+    // triangle's canonical order can differ between its two cells
+    // (docs/hexahedral-ray-casting.md, section 3): there the entry is found again on
+    // this cell's own parametrisation of the face, at the hit nearest t0.
+    vec2 uv = r.EntryUV;
+    if (FaceHasRepeatedCorner(c.Code, r.EntryFace))
+    {
+      vec3 hit0, hit1;
+      int hits = IntersectFace(o, d, LoadFace(cell, r.EntryFace), hit0, hit1);
+      if (hits > 0)
+      {
+        uv = hits > 1 && abs(hit1.x - t0) < abs(hit0.x - t0) ? hit1.yz : hit0.yz;
+      }
+    }
+    p0 = FaceParametricAt(c.Code, r.EntryFace, uv);
+  }
+  vec3 exitHit, p1;
+  int face = -1;
+  if (r.Stalled > 4)
+  {
+    face = NextCrossing(c, r.EntryFace, o, d, t0, true, true, exitHit, p1);
+  }
+  if (face < 0)
+  {
+    face = NextCrossing(c, r.EntryFace, o, d, t0, true, false, exitHit, p1);
+  }
+  if (face < 0)
+  {
+    // No way out. Right at a boundary entry this is an entry the exact test accepted
+    // within its slack on the wrong side of an edge; the face on the right side has
+    // its own entry at the same t, tried next. Further in, the ray is lost.
+    if (r.Steps > 0u)
+    {
+      atomicAdd(Counters[HV_COUNTER_LOST_RAYS], 1u);
+    }
+    EndWalk(r, t0, tMax);
+    return;
+  }
+  float t1 = exitHit.x;
+  if (r.Steps == 0u && r.EntryFace >= 0 && !InsideCell(c, o, d, t0, t1, p0, p1))
+  {
+    EndWalk(r, t0, tMax); // not an entry after all
+    return;
+  }
+  bool clipped = t1 > tMax;
+  if (clipped)
+  {
+    // Stop at the opaque geometry (or far plane) inside this cell.
+    p1 = mix(p0, p1, (tMax - t0) / max(t1 - t0, 1e-30));
+    t1 = tMax;
+  }
+  vec4 cubic;
+  if (SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic))
+  {
+    CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
+  }
+  if (clipped || r.Acc.Transmittance <= MinimumTransmittance)
+  {
+    EndWalk(r, tMax, tMax);
+    return;
+  }
+  int neighbor = Neighbors[6u * cell + uint(face)];
+  if (neighbor < 0)
+  {
+    EndWalk(r, t1, tMax); // left the mesh
+    return;
+  }
+  r.Stalled = t1 <= t0 + CrossingTolerance ? r.Stalled + 1 : 0;
+  r.EntryFace = neighbor & 7;
+  r.EntryUV = exitHit.yz;
+  r.Cell = uint(neighbor) >> 3;
+  r.T0 = t1;
+  ++r.Steps;
+}
+
+// Walk back from an exit crossing (LOCATE), the candidate for the cell of the origin.
+void BeginLocate(inout Ray r, uint node)
+{
+  r.Phase = kPhaseLocate;
+  r.LastNode = node;
+  r.LastT = CrossingT(node);
+  r.Cell = CrossingCellFace(node) >> 3;
+  r.EntryFace = int(CrossingCellFace(node) & 7u);
+  r.T0 = r.LastT;
+  r.Steps = 0u;
+}
+
+// LOCATE: the ray starts inside the mesh, and its first crossing leaves it. One step
+// back towards the cell containing the ray origin; there the walk starts, at the
+// origin's parametric coordinates. A candidate fails when the walk back finds the ray
+// entering the mesh after all (or no way back: a crossing that only grazed an edge of
+// the mesh); a ray through an edge of the boundary can have its exit recorded on two
+// faces, so the next exit within tolerance of the first is tried, then the list.
+void LocateStep(inout Ray r, uint head, vec3 o, vec3 d)
+{
+  bool failed = r.Steps >= uint(MaxSteps);
+  if (!failed)
+  {
+    Cell c = LoadCell(r.Cell);
+    vec3 hit, hitParametric;
+    int previous = NextCrossing(c, r.EntryFace, o, d, r.T0, false, false, hit, hitParametric);
+    failed = previous < 0;
+    if (!failed && hit.x <= 0.0)
+    {
+      // The ray entered this cell behind the origin: the origin lies in it.
+      vec3 a[8];
+      TrilinearCoefficientsVec(c.X, a);
+      float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+      vec3 origin;
+      InvertTrilinear(a, o, vec3(0.5), 12, 1e-6, 1e-6 * size, origin);
+      if (all(greaterThanEqual(origin, vec3(-1e-3))) && all(lessThanEqual(origin, vec3(1.0 + 1e-3))))
+      {
+        ForgetCrossings(r); // the entries are looked at from the start once this walk ends
+        BeginWalk(r, r.Cell, -1, 0.0, clamp(origin, vec3(0.0), vec3(1.0)));
+        return;
+      }
+      failed = true;
+    }
+    if (!failed)
+    {
+      int neighbor = Neighbors[6u * r.Cell + uint(previous)];
+      failed = neighbor < 0; // the ray enters the mesh in front of the origin
+      if (!failed)
+      {
+        r.Cell = uint(neighbor) >> 3;
+        r.EntryFace = neighbor & 7;
+        r.T0 = hit.x;
+        ++r.Steps;
+        return;
+      }
+    }
+  }
+  // This candidate failed: the next exit at the first crossing's t, or the entries.
+  uint next = CrossingAfter(head, r.LastT, r.LastNode, kBeforeAllCrossings, false);
+  if (next != 0u && !CrossingEnters(next) && CrossingT(next) <= r.TFirst + CrossingTolerance)
+  {
+    BeginLocate(r, next);
+    return;
+  }
+  ForgetCrossings(r);
+  r.TCurrent = 0.0;
+  r.Phase = kPhaseSeek;
+}
+
+// SEEK: the next entry beyond where the ray has got, in the order of the crossings,
+// starts a walk; none left, and the ray is done.
+void SeekStep(inout Ray r, uint head, vec3 o, vec3 d, float tMax)
+{
+  uint node = CrossingAfter(head, r.LastT, r.LastNode, r.TCurrent - CrossingTolerance, true);
+  if (node == 0u)
+  {
+    r.Phase = kPhaseDone;
+    return;
+  }
+  float t = CrossingT(node);
+  r.LastNode = node;
+  r.LastT = t;
+  uint cell = CrossingCellFace(node) >> 3;
+  int face = int(CrossingCellFace(node) & 7u);
+  // (u, v) of the entry on its face: the hit closest to the recorded t.
+  Face entry = LoadFace(cell, face);
+  vec3 hit0, hit1;
+  int nh = IntersectFace(o, d, entry, hit0, hit1);
+  if (nh == 0)
+  {
+    return;
+  }
+  vec3 h = (nh == 2 && abs(hit1.x - t) < abs(hit0.x - t)) ? hit1 : hit0;
+  if (h.x >= tMax)
+  {
+    r.Phase = kPhaseDone;
+    return;
+  }
+  BeginWalk(r, cell, face, h.x, FaceParametric(entry, h.yz));
+}
+
+// The ray of a new pixel: where it starts.
+Ray BeginRay(uint head)
+{
+  Ray r;
+  r.Acc = EmptyPiece();
+  ForgetCrossings(r);
+  r.TCurrent = 0.0;
+  r.TFirst = 0.0;
+  r.Cell = 0u;
+  r.EntryFace = -1;
+  r.EntryUV = vec2(0.0);
+  r.T0 = 0.0;
+  r.P0 = vec3(0.0);
+  r.Stalled = 0;
+  r.Steps = 0u;
+  r.Phase = CountCrossings(head) == 0 ? kPhaseDone : kPhaseSeek;
+  uint first = r.Phase == kPhaseDone ? 0u : CrossingAfter(head, r.LastT, r.LastNode, kBeforeAllCrossings, false);
+  if (first != 0u && !CrossingEnters(first))
+  {
+    // Starting inside: the first crossing leaves the mesh.
+    BeginLocate(r, first);
+    r.TFirst = r.LastT;
+  }
+  return r;
+}
+
+void main()
+{
+  uint ray;
+  ivec2 pixel;
+  if (!ResumedRay(ray, pixel))
+  {
+    return;
+  }
+  vec2 fragCoord = Viewport.xy + vec2(pixel) + 0.5;
+  uint head = imageLoad(Heads, pixel).x;
+  Ray r = Resuming == 0 ? BeginRay(head) : LoadRay(ray);
+  vec3 o, d;
+  PixelRay(fragCoord, o, d);
+  float worldLength = length(ModelToWorldLinear * d);
+  float tMax = DepthLimit(fragCoord, o, d);
+  for (int step = 0; step < StepsPerDispatch && r.Phase != kPhaseDone; ++step)
+  {
+    if (r.Phase == kPhaseWalk)
+    {
+      WalkStep(r, o, d, worldLength, tMax);
+    }
+    else if (r.Phase == kPhaseSeek)
+    {
+      SeekStep(r, head, o, d, tMax);
+    }
+    else
+    {
+      LocateStep(r, head, o, d);
+    }
+  }
+  if (CellSegments > 0u)
+  {
+    atomicAdd(Counters[HV_COUNTER_CELL_SEGMENTS], CellSegments);
+  }
+  if (r.Phase == kPhaseDone)
+  {
+    FinishRay(pixel, vec4(r.Acc.Color, 1.0 - r.Acc.Transmittance));
+  }
+  else
+  {
+    StoreRay(ray, r);
+    SuspendRay(ray);
+  }
+}

@@ -1,0 +1,56 @@
+// Declarations of a resumable resolve pass (compute), shared by the mesh mappers that
+// have one (vtkHexVolumeRayCastPasses::Render). The viewport is resolved in bands of
+// rows; the first dispatch of a band has one invocation per pixel of the band
+// (8x8 tiles, so neighbouring rays run side by side), each later dispatch one per ray
+// that the previous one suspended. A ray's index is its pixel's within the band.
+layout(local_size_x = 16, local_size_y = 16) in;
+
+// What a suspended ray carries to the next dispatch (the mapper's layout).
+layout(std430, binding = HV_RAY_STATE_BINDING) coherent buffer RayStateBuffer { vec4 RayState[]; };
+// The rays this dispatch resumes, and those it suspends for the next.
+layout(std430, binding = HV_ACTIVE_RAYS_IN_BINDING) readonly buffer ActiveRaysInBuffer { uint ActiveRaysIn[]; };
+layout(std430, binding = HV_ACTIVE_RAYS_OUT_BINDING) writeonly buffer ActiveRaysOutBuffer { uint ActiveRaysOut[]; };
+// Premultiplied RGBA of the finished rays, composited by the composite pass.
+layout(rgba32f, binding = 1) writeonly uniform image2D Result;
+
+uniform int Resuming;         // 0: the band's first dispatch
+uniform int ActiveRays;       // rays listed in ActiveRaysIn
+uniform int StepsPerDispatch; // the most steps one invocation takes
+uniform ivec2 Band;           // first row of the band in the viewport, number of rows
+
+// This invocation's ray and pixel (viewport pixel); false if it has none.
+bool ResumedRay(out uint ray, out ivec2 pixel)
+{
+  int width = int(Viewport.z);
+  if (Resuming == 0)
+  {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (p.x >= width || p.y >= Band.y)
+    {
+      return false;
+    }
+    ray = uint(p.y * width + p.x);
+  }
+  else
+  {
+    uint index = gl_WorkGroupID.x * (gl_WorkGroupSize.x * gl_WorkGroupSize.y) + gl_LocalInvocationIndex;
+    if (index >= uint(ActiveRays))
+    {
+      return false;
+    }
+    ray = ActiveRaysIn[index];
+  }
+  pixel = ivec2(int(ray) % width, int(ray) / width + Band.x);
+  return true;
+}
+
+void FinishRay(ivec2 pixel, vec4 premultiplied)
+{
+  imageStore(Result, pixel, premultiplied);
+}
+
+// The ray's state is stored by the mapper's shader; this lists it for the next dispatch.
+void SuspendRay(uint ray)
+{
+  ActiveRaysOut[atomicAdd(Counters[HV_COUNTER_SUSPENDED_RAYS], 1u)] = ray;
+}
