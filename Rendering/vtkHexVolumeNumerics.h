@@ -274,12 +274,23 @@ constexpr int CrossingIterations()
   return std::numeric_limits<T>::digits + 2;
 }
 
+/// Relative size of a Newton step at which FindCubicCrossing has converged: two units
+/// of T's resolution of x (a step that small only moves x by rounding).
+template <typename T>
+constexpr T CrossingResolution()
+{
+  return T(2) * std::numeric_limits<T>::epsilon();
+}
+
 /**
  * The lambda in [lo, hi] where the cubic, monotone there, takes `value`
  * (fLo = f(lo), fHi = f(hi), value strictly between them). Bracketed Newton: a
  * Newton step that leaves the bracket, or a zero derivative, falls back to bisection;
- * the loop has a fixed bound (CrossingIterations) and stops early once the bracket
- * cannot shrink. The result always lies in [lo, hi].
+ * the loop has a fixed bound (CrossingIterations) and stops early once a Newton step
+ * is below the resolution of x (CrossingResolution: converged; without this test a
+ * converged iterate, whose Newton step rounds back onto the bracket's end, would be
+ * followed by bisections until the bracket collapses) or the bracket cannot shrink.
+ * The result always lies in [lo, hi].
  */
 template <typename T>
 inline T FindCubicCrossing(const T c[4], T lo, T hi, T fLo, T fHi, T value)
@@ -310,6 +321,10 @@ inline T FindCubicCrossing(const T c[4], T lo, T hi, T fLo, T fHi, T value)
     }
     const T slope = EvaluateCubicDerivative(c, x);
     const T newton = slope != T(0) ? x - g / slope : mid;
+    if (std::abs(newton - x) <= CrossingResolution<T>() * std::abs(x))
+    {
+      return std::min(std::max(newton, lo), hi); // converged
+    }
     x = (newton > lo && newton < hi) ? newton : mid;
   }
   return x;
@@ -358,30 +373,131 @@ struct IntervalLinear
   Vec3<T> Kappa(T s) const { return KappaBase + KappaSlope * (s - ScalarBase); }
 };
 
+/// One transfer-function node: scalar, extinction, colour.
 template <typename T>
-inline IntervalLinear<T> IntervalFunctions(const TransferFunctionView<T>& tf, int k)
+struct TransferFunctionNode
+{
+  T Scalar = T(0);
+  T Tau = T(0);
+  Vec3<T> Kappa = Vec3<T>(T(0));
+};
+
+template <typename T>
+inline TransferFunctionNode<T> LoadNode(const TransferFunctionView<T>& tf, int i)
+{
+  TransferFunctionNode<T> node;
+  node.Scalar = tf.Scalars[i];
+  node.Tau = tf.Extinctions[i];
+  node.Kappa = Vec3<T>(tf.Colors[3 * i], tf.Colors[3 * i + 1], tf.Colors[3 * i + 2]);
+  return node;
+}
+
+/// The linear functions of the interval from node `lower` to node `upper`; an interval
+/// that is not interior (below the first node, above the last) is constant.
+template <typename T>
+inline IntervalLinear<T> IntervalBetween(
+  const TransferFunctionNode<T>& lower, const TransferFunctionNode<T>& upper, bool interior)
 {
   IntervalLinear<T> f;
-  const int n = tf.NumberOfNodes;
-  if (n == 0)
+  f.ScalarBase = lower.Scalar;
+  f.TauBase = lower.Tau;
+  f.KappaBase = lower.Kappa;
+  if (interior)
   {
-    return f;
-  }
-  const int i0 = std::min(std::max(k, 0), n - 1);
-  f.ScalarBase = tf.Scalars[i0];
-  f.KappaBase = Vec3<T>(tf.Colors[3 * i0], tf.Colors[3 * i0 + 1], tf.Colors[3 * i0 + 2]);
-  f.TauBase = tf.Extinctions[i0];
-  if (k >= 0 && k < n - 1)
-  {
-    const T ds = tf.Scalars[k + 1] - tf.Scalars[k];
+    const T ds = upper.Scalar - lower.Scalar;
     if (ds > T(0))
     {
-      const Vec3<T> kappaNext(tf.Colors[3 * k + 3], tf.Colors[3 * k + 4], tf.Colors[3 * k + 5]);
-      f.KappaSlope = (kappaNext - f.KappaBase) / ds;
-      f.TauSlope = (tf.Extinctions[k + 1] - f.TauBase) / ds;
+      f.KappaSlope = (upper.Kappa - f.KappaBase) / ds;
+      f.TauSlope = (upper.Tau - f.TauBase) / ds;
     }
   }
   return f;
+}
+
+template <typename T>
+inline IntervalLinear<T> IntervalFunctions(const TransferFunctionView<T>& tf, int k)
+{
+  const int n = tf.NumberOfNodes;
+  if (n == 0)
+  {
+    return IntervalLinear<T>();
+  }
+  const int i0 = std::min(std::max(k, 0), n - 1);
+  const bool interior = k >= 0 && k < n - 1;
+  const TransferFunctionNode<T> lower = LoadNode(tf, i0);
+  return IntervalBetween(lower, interior ? LoadNode(tf, k + 1) : lower, interior);
+}
+
+/**
+ * The interval K in [-1, n - 1] that a piece walk is in, with its two nodes
+ * (Lower = node max(K, 0), Upper = node min(K + 1, n - 1)): a step to the next
+ * interval loads one node, the next monotone part starts from where the last ended
+ * (CursorStartsAt) instead of searching, and CursorInterval is IntervalFunctions(K).
+ */
+template <typename T>
+struct IntervalCursor
+{
+  int K = -1;
+  TransferFunctionNode<T> Lower;
+  TransferFunctionNode<T> Upper;
+};
+
+template <typename T>
+inline IntervalCursor<T> CursorAt(const TransferFunctionView<T>& tf, int k)
+{
+  IntervalCursor<T> cursor;
+  cursor.K = k;
+  if (tf.NumberOfNodes > 0)
+  {
+    cursor.Lower = LoadNode(tf, std::max(k, 0));
+    cursor.Upper = LoadNode(tf, std::min(k + 1, tf.NumberOfNodes - 1));
+  }
+  return cursor;
+}
+
+/// Whether IntervalStartingAt(tf, s, increasing) is the cursor's interval (it is the
+/// only interval that satisfies both tests, the nodes being sorted).
+template <typename T>
+inline bool CursorStartsAt(
+  const TransferFunctionView<T>& tf, const IntervalCursor<T>& cursor, T s, bool increasing)
+{
+  const bool lowerOk =
+    cursor.K < 0 || (increasing ? cursor.Lower.Scalar <= s : cursor.Lower.Scalar < s);
+  const bool upperOk = cursor.K + 1 >= tf.NumberOfNodes ||
+    (increasing ? s < cursor.Upper.Scalar : s <= cursor.Upper.Scalar);
+  return lowerOk && upperOk;
+}
+
+template <typename T>
+inline IntervalLinear<T> CursorInterval(const TransferFunctionView<T>& tf, const IntervalCursor<T>& cursor)
+{
+  return IntervalBetween(cursor.Lower, cursor.Upper, cursor.K >= 0 && cursor.K < tf.NumberOfNodes - 1);
+}
+
+/// Move the cursor to the next interval up (increasing) or down, loading one node.
+template <typename T>
+inline void StepCursor(const TransferFunctionView<T>& tf, IntervalCursor<T>& cursor, bool increasing)
+{
+  if (increasing)
+  {
+    cursor.K += 1;
+    cursor.Lower = cursor.Upper;
+  }
+  else
+  {
+    cursor.K -= 1;
+    cursor.Upper = cursor.Lower;
+  }
+  const TransferFunctionNode<T> next = LoadNode(
+    tf, increasing ? std::min(cursor.K + 1, tf.NumberOfNodes - 1) : std::max(cursor.K, 0));
+  if (increasing)
+  {
+    cursor.Upper = next;
+  }
+  else
+  {
+    cursor.Lower = next;
+  }
 }
 
 /// Evaluate the transfer function at s (right-continuous at steps).
@@ -617,40 +733,36 @@ inline PieceResult<T> IntegratePiece(const T c[4], T la, T lb, T L, const Interv
  * transfer-function nodes crossed between f(la) and f(lb) in ray order and call
  * visit(start, end, k) for each piece, k being its transfer-function interval.
  * Coincident nodes (steps) give zero-length pieces, which are visited too.
+ * `cursor` carries the interval from one part to the next: the first part (`first`)
+ * searches for its interval, a later one only where the cursor is not already there
+ * (f(la) is the previous part's f(lb); only ties with a node differ).
  */
 template <typename T, typename Visitor>
-inline void ForEachMonotonePiece(
-  const T c[4], T la, T lb, const TransferFunctionView<T>& tf, Visitor&& visit)
+inline void ForEachMonotonePiece(const T c[4], T la, T lb, const TransferFunctionView<T>& tf,
+  bool first, IntervalCursor<T>& cursor, Visitor&& visit)
 {
   const T fa = EvaluateCubic(c, la);
   const T fb = EvaluateCubic(c, lb);
   const bool increasing = fb >= fa;
-  int k = IntervalStartingAt(tf, fa, increasing);
+  if (first || !CursorStartsAt(tf, cursor, fa, increasing))
+  {
+    cursor = CursorAt(tf, IntervalStartingAt(tf, fa, increasing));
+  }
   T start = la;
-  if (increasing)
+  const int n = tf.NumberOfNodes;
+  // Increasing: nodes K+1, K+2, ... with f(la) < node < f(lb) (node > f(la) by the
+  // choice of K); decreasing: nodes K, K-1, ... with f(lb) < node < f(la). One loop for
+  // both directions, so that the shader's lanes going up and down run it together.
+  while (increasing ? (cursor.K + 1 < n && cursor.Upper.Scalar < fb)
+                    : (cursor.K >= 0 && cursor.Lower.Scalar > fb))
   {
-    // Nodes k+1, k+2, ... with f(la) < node < f(lb), in increasing order (node > f(la)
-    // by the choice of k).
-    while (k + 1 < tf.NumberOfNodes && tf.Scalars[k + 1] < fb)
-    {
-      const T cross = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, tf.Scalars[k + 1]));
-      visit(start, cross, k);
-      start = cross;
-      ++k;
-    }
+    const T node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
+    const T cross = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
+    visit(start, cross, cursor.K);
+    start = cross;
+    StepCursor(tf, cursor, increasing);
   }
-  else
-  {
-    // Nodes k, k-1, ... with f(lb) < node < f(la), in decreasing order.
-    while (k >= 0 && tf.Scalars[k] > fb)
-    {
-      const T cross = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, tf.Scalars[k]));
-      visit(start, cross, k);
-      start = cross;
-      --k;
-    }
-  }
-  visit(start, lb, k);
+  visit(start, lb, cursor.K);
 }
 
 /**
@@ -663,11 +775,12 @@ inline void ForEachPiece(const T c[4], const TransferFunctionView<T>& tf, Visito
 {
   T critical[2];
   const int nc = CubicCriticalPoints(c, critical);
+  IntervalCursor<T> cursor;
   T start = T(0);
   for (int i = 0; i <= nc; ++i)
   {
     const T end = i < nc ? critical[i] : T(1);
-    ForEachMonotonePiece(c, start, end, tf, visit);
+    ForEachMonotonePiece(c, start, end, tf, i == 0, cursor, visit);
     start = end;
   }
 }

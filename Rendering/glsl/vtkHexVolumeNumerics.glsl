@@ -180,24 +180,36 @@ int SolveQuadratic(float A, float B, float C, out vec2 roots)
   return x0 == x1 ? 1 : 2;
 }
 
+// The C++ loop over the roots unrolled (no dynamic index into a vector).
 int CubicCriticalPoints(vec4 c, out vec2 critical)
 {
   vec2 roots;
   int n = SolveQuadratic(3.0 * c.w, 2.0 * c.z, c.y, roots);
   int count = 0;
   critical = vec2(0.0);
-  for (int i = 0; i < n; ++i)
+  if (n > 0 && roots.x > 0.0 && roots.x < 1.0)
   {
-    float root = roots[i];
-    if (root > 0.0 && root < 1.0 && (count == 0 || root > critical[count - 1]))
+    critical.x = roots.x;
+    count = 1;
+  }
+  if (n > 1 && roots.y > 0.0 && roots.y < 1.0 && (count == 0 || roots.y > critical.x))
+  {
+    if (count == 0)
     {
-      critical[count++] = root;
+      critical.x = roots.y;
     }
+    else
+    {
+      critical.y = roots.y;
+    }
+    ++count;
   }
   return count;
 }
 
-// Bracketed Newton with the fixed bound of CrossingIterations<float>() = 26.
+// Bracketed Newton with the fixed bound of CrossingIterations<float>() = 26, stopped
+// once a Newton step is below the resolution of x (CrossingResolution<float>()).
+const float kCrossingResolution = 2.0 * 1.1920929e-7;
 float FindCubicCrossing(vec4 c, float lo, float hi, float fLo, float fHi, float value)
 {
   bool increasing = fHi > fLo;
@@ -225,6 +237,10 @@ float FindCubicCrossing(vec4 c, float lo, float hi, float fLo, float fHi, float 
     }
     float slope = EvaluateCubicDerivative(c, x);
     float newton = slope != 0.0 ? x - g / slope : mid;
+    if (abs(newton - x) <= kCrossingResolution * abs(x))
+    {
+      return min(max(newton, lo), hi);
+    }
     x = (newton > lo && newton < hi) ? newton : mid;
   }
   return x;
@@ -278,34 +294,119 @@ vec3 IntervalKappa(IntervalLinear f, float s)
   return f.KappaBase + f.KappaSlope * (s - f.ScalarBase);
 }
 
-IntervalLinear IntervalFunctions(int k)
+struct TransferFunctionNode
+{
+  float Scalar;
+  float Tau;
+  vec3 Kappa;
+};
+
+TransferFunctionNode LoadNode(int i)
+{
+  TransferFunctionNode node;
+  node.Scalar = TFNodes[5 * i];
+  node.Tau = TFNodes[5 * i + 1];
+  node.Kappa = vec3(TFNodes[5 * i + 2], TFNodes[5 * i + 3], TFNodes[5 * i + 4]);
+  return node;
+}
+
+IntervalLinear IntervalBetween(TransferFunctionNode lower, TransferFunctionNode upper, bool interior)
 {
   IntervalLinear f;
-  f.ScalarBase = 0.0;
-  f.KappaBase = vec3(0.0);
+  f.ScalarBase = lower.Scalar;
+  f.TauBase = lower.Tau;
+  f.KappaBase = lower.Kappa;
   f.KappaSlope = vec3(0.0);
-  f.TauBase = 0.0;
   f.TauSlope = 0.0;
-  int n = NumberOfNodes;
-  if (n == 0)
+  if (interior)
   {
-    return f;
-  }
-  int i0 = min(max(k, 0), n - 1);
-  f.ScalarBase = TFNodes[5 * i0];
-  f.TauBase = TFNodes[5 * i0 + 1];
-  f.KappaBase = vec3(TFNodes[5 * i0 + 2], TFNodes[5 * i0 + 3], TFNodes[5 * i0 + 4]);
-  if (k >= 0 && k < n - 1)
-  {
-    float ds = TFNodes[5 * k + 5] - TFNodes[5 * k];
+    float ds = upper.Scalar - lower.Scalar;
     if (ds > 0.0)
     {
-      vec3 kappaNext = vec3(TFNodes[5 * k + 7], TFNodes[5 * k + 8], TFNodes[5 * k + 9]);
-      f.KappaSlope = (kappaNext - f.KappaBase) / ds;
-      f.TauSlope = (TFNodes[5 * k + 6] - f.TauBase) / ds;
+      f.KappaSlope = (upper.Kappa - f.KappaBase) / ds;
+      f.TauSlope = (upper.Tau - f.TauBase) / ds;
     }
   }
   return f;
+}
+
+IntervalLinear IntervalFunctions(int k)
+{
+  int n = NumberOfNodes;
+  if (n == 0)
+  {
+    TransferFunctionNode none;
+    none.Scalar = 0.0;
+    none.Tau = 0.0;
+    none.Kappa = vec3(0.0);
+    return IntervalBetween(none, none, false);
+  }
+  int i0 = min(max(k, 0), n - 1);
+  bool interior = k >= 0 && k < n - 1;
+  TransferFunctionNode lower = LoadNode(i0);
+  return IntervalBetween(lower, interior ? LoadNode(k + 1) : lower, interior);
+}
+
+// The interval K in [-1, NumberOfNodes - 1] that a piece walk is in, with its two nodes
+// loaded (Lower = node max(K, 0), Upper = node min(K + 1, NumberOfNodes - 1)), so that a
+// step to the next interval loads one node, not two.
+struct IntervalCursor
+{
+  int K;
+  TransferFunctionNode Lower;
+  TransferFunctionNode Upper;
+};
+
+IntervalCursor CursorAt(int k)
+{
+  IntervalCursor cursor;
+  cursor.K = k;
+  cursor.Lower.Scalar = 0.0;
+  cursor.Lower.Tau = 0.0;
+  cursor.Lower.Kappa = vec3(0.0);
+  cursor.Upper = cursor.Lower;
+  if (NumberOfNodes > 0)
+  {
+    cursor.Lower = LoadNode(max(k, 0));
+    cursor.Upper = LoadNode(min(k + 1, NumberOfNodes - 1));
+  }
+  return cursor;
+}
+
+// Whether IntervalStartingAt(s, increasing) is the cursor's interval.
+bool CursorStartsAt(IntervalCursor cursor, float s, bool increasing)
+{
+  bool lowerOk = cursor.K < 0 || (increasing ? cursor.Lower.Scalar <= s : cursor.Lower.Scalar < s);
+  bool upperOk = cursor.K + 1 >= NumberOfNodes || (increasing ? s < cursor.Upper.Scalar : s <= cursor.Upper.Scalar);
+  return lowerOk && upperOk;
+}
+
+IntervalLinear CursorInterval(IntervalCursor cursor)
+{
+  return IntervalBetween(cursor.Lower, cursor.Upper, cursor.K >= 0 && cursor.K < NumberOfNodes - 1);
+}
+
+void StepCursor(inout IntervalCursor cursor, bool increasing)
+{
+  if (increasing)
+  {
+    cursor.K += 1;
+    cursor.Lower = cursor.Upper;
+  }
+  else
+  {
+    cursor.K -= 1;
+    cursor.Upper = cursor.Lower;
+  }
+  TransferFunctionNode next = LoadNode(increasing ? min(cursor.K + 1, NumberOfNodes - 1) : max(cursor.K, 0));
+  if (increasing)
+  {
+    cursor.Upper = next;
+  }
+  else
+  {
+    cursor.Lower = next;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -439,35 +540,30 @@ PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear t
 #endif
 }
 
-// ForEachMonotonePiece of the C++, with the visit (integrate and composite) inlined.
-void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, inout PieceResult acc)
+// ForEachMonotonePiece of the C++, with the visit (integrate and composite) inlined and
+// the visit's IntervalFunctions(k) taken from the cursor's nodes (the same values).
+void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, bool first,
+  inout IntervalCursor cursor, inout PieceResult acc)
 {
   float fa = EvaluateCubic(c, la);
   float fb = EvaluateCubic(c, lb);
   bool increasing = fb >= fa;
-  int k = IntervalStartingAt(fa, increasing);
+  if (first || !CursorStartsAt(cursor, fa, increasing))
+  {
+    cursor = CursorAt(IntervalStartingAt(fa, increasing));
+  }
   float start = la;
-  if (increasing)
+  int n = NumberOfNodes;
+  while (increasing ? (cursor.K + 1 < n && cursor.Upper.Scalar < fb)
+                    : (cursor.K >= 0 && cursor.Lower.Scalar > fb))
   {
-    while (k + 1 < NumberOfNodes && NodeScalar(k + 1) < fb)
-    {
-      float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, NodeScalar(k + 1)));
-      CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, IntervalFunctions(k)));
-      start = cross;
-      ++k;
-    }
+    float node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
+    float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
+    CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, CursorInterval(cursor)));
+    start = cross;
+    StepCursor(cursor, increasing);
   }
-  else
-  {
-    while (k >= 0 && NodeScalar(k) > fb)
-    {
-      float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, NodeScalar(k)));
-      CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, IntervalFunctions(k)));
-      start = cross;
-      --k;
-    }
-  }
-  CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, IntervalFunctions(k)));
+  CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, CursorInterval(cursor)));
 }
 
 // ForEachPiece + IntegrateSegment of the C++.
@@ -480,11 +576,12 @@ PieceResult IntegrateSegment(vec4 c, float L)
   }
   vec2 critical;
   int nc = CubicCriticalPoints(c, critical);
+  IntervalCursor cursor;
   float start = 0.0;
   for (int i = 0; i <= nc; ++i)
   {
-    float end = i < nc ? critical[i] : 1.0;
-    IntegrateMonotonePiece(c, start, end, L, acc);
+    float end = i < nc ? (i == 0 ? critical.x : critical.y) : 1.0;
+    IntegrateMonotonePiece(c, start, end, L, i == 0, cursor, acc);
     start = end;
   }
   return acc;
