@@ -766,42 +766,62 @@ inline void ForEachMonotonePiece(const T c[4], T la, T lb, const TransferFunctio
 }
 
 /**
+ * The interval where the last segment of a ray ended, carried to the ray's next
+ * segment (the shader's SegmentCursor, one per invocation): the next cell starts at
+ * about the same scalar, so mostly in the same interval, which CursorStartsAt confirms
+ * without a search. A hint only: the pieces are the same with or without it.
+ */
+template <typename T>
+struct SegmentCursor
+{
+  IntervalCursor<T> Cursor;
+  bool Set = false;
+};
+
+/**
  * Visit the pieces of a whole cell segment (lambda in [0,1]) in ray order: split at
  * the critical points of the cubic (monotone parts), then at every transfer-function
- * node crossed.
+ * node crossed. `carried` (optional) is the ray's SegmentCursor.
  */
 template <typename T, typename Visitor>
-inline void ForEachPiece(const T c[4], const TransferFunctionView<T>& tf, Visitor&& visit)
+inline void ForEachPiece(const T c[4], const TransferFunctionView<T>& tf, Visitor&& visit,
+  SegmentCursor<T>* carried = nullptr)
 {
   T critical[2];
   const int nc = CubicCriticalPoints(c, critical);
-  IntervalCursor<T> cursor;
+  SegmentCursor<T> local;
+  SegmentCursor<T>& segment = carried ? *carried : local;
   T start = T(0);
   for (int i = 0; i <= nc; ++i)
   {
     const T end = i < nc ? critical[i] : T(1);
-    ForEachMonotonePiece(c, start, end, tf, i == 0, cursor, visit);
+    ForEachMonotonePiece(c, start, end, tf, i == 0 && !segment.Set, segment.Cursor, visit);
     start = end;
   }
+  segment.Set = true;
 }
 
 /**
  * Integrate a whole cell segment of world length L whose scalar is the cubic c over
- * lambda in [0,1], piece by piece (ForEachPiece), with the chosen method. The GLSL
- * IntegrateSegment runs the same loops inline.
+ * lambda in [0,1], piece by piece (ForEachPiece), with the chosen method; `carried`
+ * (optional) is the ray's SegmentCursor, passed from segment to segment. The GLSL
+ * IntegrateSegment runs the same loops inline, with its SegmentCursor a global.
  */
 template <typename T>
-inline PieceResult<T> IntegrateSegment(
-  const T c[4], T L, const TransferFunctionView<T>& tf, const SegmentIntegrator<T>& integrator)
+inline PieceResult<T> IntegrateSegment(const T c[4], T L, const TransferFunctionView<T>& tf,
+  const SegmentIntegrator<T>& integrator, SegmentCursor<T>* carried = nullptr)
 {
   PieceResult<T> acc;
   if (tf.NumberOfNodes == 0 || !(L > T(0)))
   {
     return acc;
   }
-  ForEachPiece(c, tf, [&](T la, T lb, int k) {
-    CompositeFrontToBack(acc, IntegratePiece(c, la, lb, L, IntervalFunctions(tf, k), integrator));
-  });
+  ForEachPiece(
+    c, tf,
+    [&](T la, T lb, int k) {
+      CompositeFrontToBack(acc, IntegratePiece(c, la, lb, L, IntervalFunctions(tf, k), integrator));
+    },
+    carried);
   return acc;
 }
 

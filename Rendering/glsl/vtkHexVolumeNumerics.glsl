@@ -566,6 +566,13 @@ void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, bool first,
   CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, CursorInterval(cursor)));
 }
 
+// The interval where this invocation's last IntegrateSegment ended (the C++
+// SegmentCursor): the next cell of the ray starts at about the same scalar, so mostly
+// in the same interval, which CursorStartsAt confirms without a search. A hint only:
+// where it is not the interval, the search runs as without it.
+IntervalCursor SegmentCursor;
+bool SegmentCursorSet = false;
+
 // ForEachPiece + IntegrateSegment of the C++.
 PieceResult IntegrateSegment(vec4 c, float L)
 {
@@ -576,14 +583,14 @@ PieceResult IntegrateSegment(vec4 c, float L)
   }
   vec2 critical;
   int nc = CubicCriticalPoints(c, critical);
-  IntervalCursor cursor;
   float start = 0.0;
   for (int i = 0; i <= nc; ++i)
   {
     float end = i < nc ? (i == 0 ? critical.x : critical.y) : 1.0;
-    IntegrateMonotonePiece(c, start, end, L, i == 0, cursor, acc);
+    IntegrateMonotonePiece(c, start, end, L, i == 0 && !SegmentCursorSet, SegmentCursor, acc);
     start = end;
   }
+  SegmentCursorSet = true;
   return acc;
 }
 
