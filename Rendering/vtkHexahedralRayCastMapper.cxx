@@ -4,6 +4,7 @@
 #include "vtkHexVolumeNumerics.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralMesh.h"
+#include "vtkLinearizedTransferFunction.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h" // For vtkHexVolumeRayCastPasses
@@ -19,7 +20,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -106,6 +109,7 @@ class vtkHexahedralRayCastMapper::Internals
 public:
   vtkNew<vtkHexahedralMesh> Mesh;
   vtkIdType NumberOfBoundaryFaces = 0;
+  vtkIdType NumberOfEmptyCells = 0; // under the current transfer function
   // The shader definitions of the last variant, remade only when it changes.
   std::string Definitions;
   int DefinedMethod = -1;
@@ -122,6 +126,11 @@ vtkHexahedralRayCastMapper::vtkHexahedralRayCastMapper()
 }
 
 vtkHexahedralRayCastMapper::~vtkHexahedralRayCastMapper() = default;
+
+vtkIdType vtkHexahedralRayCastMapper::GetNumberOfEmptyCells() const
+{
+  return this->Impl->NumberOfEmptyCells;
+}
 
 const double* vtkHexahedralRayCastMapper::GetMeshCenter() const
 {
@@ -221,6 +230,49 @@ bool vtkHexahedralRayCastMapper::UploadScalars(vtkDataArray* array, int associat
   return true;
 }
 
+// Empty space: one bit per cell, set when the transfer function gives the cell's scalar
+// range some extinction. The field of a trilinear cell stays within its corner values,
+// so a cell without the bit contributes nothing, and the walk crosses it without
+// building or integrating its segment. Recomputed when the transfer function or the
+// scalars change (the base calls this after either).
+void vtkHexahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* transferFunction)
+{
+  vtkHexahedralMesh* mesh = this->Impl->Mesh;
+  const std::vector<double>& scalars = mesh->GetScalars();
+  const std::vector<vtkIdType>& cellPoints = mesh->GetCellPoints();
+  const vtkIdType numCells = mesh->GetNumberOfCells();
+  const bool cellScalars = mesh->GetCellScalars();
+  // The GPU evaluates the field in float: a cell is given a little more range than its
+  // corners, so that rounding cannot reach a node the bit did not look at.
+  const double* range = mesh->GetScalarRange();
+  const double pad = 1e-5 * std::max(range[1] - range[0], std::abs(range[0]) + std::abs(range[1]));
+  std::vector<uint32_t> visible(static_cast<size_t>((numCells + 31) / 32), 0u);
+  vtkIdType empty = 0;
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (int k = 0; k < (cellScalars ? 1 : 8); ++k)
+    {
+      const double s = scalars[static_cast<size_t>(cellScalars ? c : cellPoints[8 * c + k])];
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+    // Non-finite scalars keep the bit: the shader skips such cells itself.
+    const bool finite = std::isfinite(lo) && std::isfinite(hi);
+    if (!finite || transferFunction->HasExtinctionIn(lo - pad, hi + pad))
+    {
+      visible[static_cast<size_t>(c / 32)] |= 1u << (c % 32);
+    }
+    else
+    {
+      ++empty;
+    }
+  }
+  this->Impl->NumberOfEmptyCells = empty;
+  this->GetPasses().Upload(Passes::TableBinding, visible.data(), visible.size() * sizeof(uint32_t));
+}
+
 std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
 {
   Internals& impl = *this->Impl;
@@ -233,6 +285,7 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   d += Passes::Define("HV_CELLS_BINDING", CellsBinding);
   d += Passes::Define("HV_NEIGHBORS_BINDING", NeighborsBinding);
   d += Passes::Define("HV_SCALARS_BINDING", ScalarsBinding);
+  d += Passes::Define("HV_VISIBLE_CELLS_BINDING", Passes::TableBinding);
   d += Passes::Define("HV_INVERTED_BIT", HexLiteral(kInvertedBit));
   d += Passes::Define("HV_DEGENERATE_BIT", HexLiteral(kDegenerateBit));
   d += Passes::Define("HV_COLLAPSED_BIT", HexLiteral(kCollapsedBit));

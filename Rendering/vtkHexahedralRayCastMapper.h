@@ -50,6 +50,12 @@ public:
   vtkTypeMacro(vtkHexahedralRayCastMapper, vtkMeshRayCastMapper);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /**
+   * Cells the current transfer function gives no extinction anywhere in their scalar
+   * range (as of the last render): empty space, crossed without integration.
+   */
+  vtkIdType GetNumberOfEmptyCells() const;
+
   enum IntegrationMethods
   {
     QUADRATURE = 0,
@@ -76,6 +82,7 @@ protected:
 
   bool UploadGeometry(vtkUnstructuredGrid* grid) override;
   bool UploadScalars(vtkDataArray* array, int association) override;
+  void UploadTables(vtkLinearizedTransferFunction* transferFunction) override;
   std::string GetShaderDefinitions() override;
   void SetShaderParameters(vtkShaderProgram* program) override;
   unsigned int GetBoundaryMode() const override;

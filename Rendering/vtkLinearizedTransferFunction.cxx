@@ -260,6 +260,35 @@ bool vtkLinearizedTransferFunction::IsTransparent() const
     this->Extinctions.begin(), this->Extinctions.end(), [](double t) { return t > 0.0; });
 }
 
+bool vtkLinearizedTransferFunction::HasExtinctionIn(double lo, double hi) const
+{
+  if (this->Scalars.empty() || !(lo <= hi))
+  {
+    return !this->Scalars.empty() && !this->IsTransparent(); // NaN bounds: assume so
+  }
+  // The maximum of a piecewise-linear function over [lo, hi] is at an end or a node.
+  double rgb[3];
+  double tau = 0.0;
+  for (double s : { lo, hi })
+  {
+    this->Evaluate(s, rgb, &tau);
+    if (tau > 0.0)
+    {
+      return true;
+    }
+  }
+  const auto first = std::lower_bound(this->Scalars.begin(), this->Scalars.end(), lo);
+  const auto last = std::upper_bound(this->Scalars.begin(), this->Scalars.end(), hi);
+  for (auto it = first; it != last; ++it)
+  {
+    if (this->Extinctions[static_cast<size_t>(it - this->Scalars.begin())] > 0.0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 void vtkLinearizedTransferFunction::GetScalarRange(double range[2]) const
 {
   range[0] = this->Scalars.empty() ? 0.0 : this->Scalars.front();

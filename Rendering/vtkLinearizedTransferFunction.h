@@ -82,6 +82,13 @@ public:
   bool IsTransparent() const;
 
   /**
+   * Whether the extinction is positive anywhere in [lo, hi] (the table is piecewise
+   * linear between its nodes and constant beyond its ends). False: a stretch of ray
+   * whose scalars stay in [lo, hi] is empty space, and skipping it is exact.
+   */
+  bool HasExtinctionIn(double lo, double hi) const;
+
+  /**
    * Set `target` to the medium of `source` in the opacity convention of VTK's image
    * ray caster (vtkGPUVolumeRayCastMapper reads opacity as 1 - exp(-tau u)): the same
    * colour function, the opacity alpha_img(s) = 1 - exp(-alpha(s)) sampled at 257

@@ -49,11 +49,12 @@ public:
   bool GeometryValid = false;
   bool ScalarsValid = false;
   bool PsiUploaded = false;
+  bool TablesValid = false;
 
   // Everything goes up again (a new context, or the old one released).
   void Invalidate()
   {
-    this->GeometryValid = this->ScalarsValid = this->PsiUploaded = false;
+    this->GeometryValid = this->ScalarsValid = this->PsiUploaded = this->TablesValid = false;
     this->TransferFunctionUploadTime = 0;
   }
 };
@@ -233,6 +234,7 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     b.Association = association;
     b.Component = this->ScalarComponent;
     b.ScalarsValid = true;
+    b.TablesValid = false; // the tables made from the scalars and the function
     ++this->ScalarUploadCount;
   }
   this->UploadedBytes = 0;
@@ -256,9 +258,14 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   {
     const std::vector<float> nodes = b.TransferFunction->GetShaderTable(b.ScalarOrigin, b.ScalarScale);
     b.GL.Upload(Passes::TransferFunctionBinding, nodes.data(), nodes.size() * sizeof(float));
-    this->UploadTables(b.TransferFunction);
     b.TransferFunctionUploadTime = b.TransferFunction->GetMTime();
+    b.TablesValid = false;
     ++this->TransferFunctionUploadCount;
+  }
+  if (!b.TablesValid)
+  {
+    this->UploadTables(b.TransferFunction);
+    b.TablesValid = true;
   }
   if (!b.PsiUploaded)
   {

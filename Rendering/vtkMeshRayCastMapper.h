@@ -129,8 +129,9 @@ protected:
    * message, to draw nothing); it sets NumberOfCells, and gets `error` text from the
    * passes' buffer checks. UploadScalars: compute the values the cells use, in double,
    * call SetScalarRange() with their range, then upload them through MapScalar().
-   * UploadTables: whatever the subclass derives from the transfer function (called
-   * when its table changed; the node table itself is uploaded by this class).
+   * UploadTables: whatever the subclass derives from the transfer function and the
+   * scalars (called when either changed; the node table itself is uploaded by this
+   * class).
    */
   virtual bool UploadGeometry(vtkUnstructuredGrid* grid) = 0;
   virtual bool UploadScalars(vtkDataArray* array, int association) = 0;

@@ -17,6 +17,14 @@ layout(std430, binding = HV_SCALARS_BINDING) readonly buffer ScalarsBuffer { flo
 layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
 layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
 layout(std430, binding = HV_BOUNDARY_BINDING) readonly buffer BoundaryBuffer { uint BoundaryFaces[]; };
+// One bit per cell: the transfer function gives its scalar range some extinction
+// (vtkHexahedralRayCastMapper::UploadTables). Without it the cell is empty space.
+layout(std430, binding = HV_VISIBLE_CELLS_BINDING) readonly buffer VisibleCellsBuffer { uint VisibleCells[]; };
+
+bool CellIsVisible(uint cell)
+{
+  return ((VisibleCells[cell >> 5] >> (cell & 31u)) & 1u) != 0u;
+}
 //VTK::RayCastListCommon::Dec
 
 uniform int NumberOfNodes;

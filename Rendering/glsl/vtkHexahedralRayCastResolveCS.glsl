@@ -344,7 +344,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     t1 = tMax;
   }
   vec4 cubic;
-  if (SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic))
+  if (CellIsVisible(cell) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic))
   {
     CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
   }

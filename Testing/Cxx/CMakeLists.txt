@@ -12,6 +12,7 @@ set(hexvolume_cxx_tests
   TestHexahedralRayCastMapperAccuracy.cxx
   TestHexahedralRayCastMapperBrokenMeshes.cxx
   TestHexahedralRayCastMapperDegenerateTransferFunctions.cxx
+  TestHexahedralRayCastMapperEmptySpace.cxx
   TestHexahedralRayCastMapperExtremeCellSizes.cxx
   TestHexahedralRayCastMapperExtremeExtinction.cxx
   TestHexahedralRayCastMapperExtremeScalarRanges.cxx
@@ -54,7 +55,7 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperDegenerateTransferFunctions TestHexahedralRayCastMapperGrazingRays
   TestHexahedralRayCastMapperNonFiniteScalars TestHexVolumeMapperLeftHandedTwins TestHexVolumeMapperScalarRange
   TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput TestGraphicsResources
-  TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces)
+  TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces TestHexahedralRayCastMapperEmptySpace)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
