@@ -8,9 +8,14 @@
  *    geometry shader, or triangles), and the fragment shader appends every crossing of
  *    the pixel's ray with the mesh boundary to a per-pixel list (shader storage buffer,
  *    heads in an r32ui image, an atomic counter);
- * 2. resolve pass: one triangle covers the viewport; per pixel the list is sorted and
- *    the ray is walked through the mesh and integrated, then composited over what is
- *    already drawn (premultiplied "over"), stopping at the depth of opaque geometry.
+ * 2. resolve pass: per pixel the ray is walked through the mesh from its crossings and
+ *    integrated, stopping at the depth of opaque geometry, and composited over what is
+ *    already drawn (premultiplied "over"). Either one triangle covering the viewport
+ *    (a fragment resolve: the tetrahedral mapper), or resumable compute dispatches (the
+ *    hexahedral mapper: each invocation takes at most kStepsPerDispatch steps and
+ *    suspends its ray; later dispatches resume the suspended rays until none is left;
+ *    then one triangle composites the finished rays), so that no invocation runs long
+ *    enough for a loop limiter or a GPU watchdog to cut it off.
  *
  * This class owns the GL objects of that machinery (storage buffers, the head image,
  * the depth copy, one linked program per shader variant) and runs the passes; the
