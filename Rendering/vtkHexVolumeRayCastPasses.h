@@ -97,9 +97,11 @@ public:
   /// The bytes of state a resumable resolve keeps per ray (RayStateBinding).
   static constexpr int kRayStateBytes = 80;
   /// Steps (cells walked, crossings looked at) one invocation of a resumable resolve
-  /// takes before it suspends its ray: well below llvmpipe's limit of 65535 loop
-  /// iterations per invocation, and short enough for any GPU watchdog.
-  static constexpr int kStepsPerDispatch = 256;
+  /// takes before it suspends its ray. llvmpipe ends every loop of an invocation once
+  /// its loops together have run 65535 iterations; a step runs a few dozen (the node
+  /// crossings and Newton iterations of its integration, a list scan), so 64 steps
+  /// stay far below that, and well within any GPU watchdog.
+  static constexpr int kStepsPerDispatch = 64;
 
   /**
    * A shader source with the declarations every pass shares substituted in
