@@ -330,6 +330,11 @@ std::string vtkHexVolumeRayCastPasses::CommonDefinitions()
   s += Define("HV_COUNTER_STEP_LIMIT_HITS", StepLimitHits);
   s += Define("HV_COUNTER_CELL_SEGMENTS", CellSegments);
   s += Define("HV_COUNTER_SUSPENDED_RAYS", SuspendedRays);
+  s += Define("HV_COUNTER_INTEGRATED_PIECES", IntegratedPieces);
+  s += Define("HV_COUNTER_PATCH_TESTS", PatchTests);
+  s += Define("HV_COUNTER_TRANSFER_FUNCTION_READS", TransferFunctionReads);
+  s += Define("HV_COUNTER_PSI_TABLE_READS", PsiTableReads);
+  s += Define("HV_COUNTER_COVERED_PIXELS", CoveredPixels);
   s += Define("HV_RAY_STATE_BINDING", RayStateBinding);
   s += Define("HV_ACTIVE_RAYS_IN_BINDING", ActiveRaysInBinding);
   s += Define("HV_ACTIVE_RAYS_OUT_BINDING", ActiveRaysOutBinding);
@@ -534,6 +539,8 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   const std::function<void(vtkShaderProgram*)>& setUniforms, std::string& error)
 {
   vtkOpenGLRenderWindow* renWin = this->Context;
+  std::fill(std::begin(this->QueryIssued), std::end(this->QueryIssued), false);
+  this->PassTimes.fill(0.0);
   int width = 0, height = 0, x0 = 0, y0 = 0;
   ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
   if (width < 1 || height < 1)
@@ -612,7 +619,11 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   state->vtkglDepthMask(GL_FALSE);
 
   // Boundary pass (none for a mapper without one); repeated once with a larger list
-  // if it overflowed.
+  // if it overflowed. Profiled, its time includes the retry and the counter read.
+  if (lists)
+  {
+    this->BeginPass(BoundaryPass);
+  }
   for (int attempt = 0; attempt < 2 && lists; ++attempt)
   {
     const GLuint zeros[NumberOfCounters] = {};
@@ -624,6 +635,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     vtkShaderProgram* boundary = renWin->GetShaderCache()->ReadyShaderProgram(programs->Boundary);
     if (!boundary)
     {
+      this->EndPass();
       error = "the boundary-pass shaders did not compile";
       return false;
     }
@@ -652,6 +664,10 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     }
     this->UploadBuffer(FragmentsBinding, nullptr, static_cast<size_t>(this->FragmentCapacity) * 3 * sizeof(GLuint));
   }
+  if (lists)
+  {
+    this->EndPass();
+  }
 
   // Resolve pass: walk, integrate, composite over what is already drawn.
   this->Dispatches = 0;
@@ -662,6 +678,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     {
       this->DepthTexture->Activate();
     }
+    this->BeginPass(ResolvePass);
     const bool resolved = this->ResolveResumable(static_cast<ComputeProgram*>(programs->Resolve), width, height,
       [&](vtkShaderProgram* program) {
         prepare(program);
@@ -672,6 +689,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
         }
       },
       error);
+    this->EndPass();
     if (useDepth)
     {
       this->DepthTexture->Deactivate();
@@ -693,7 +711,9 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     composite->SetUniform4f("Viewport", viewport);
     glBindImageTexture(1, this->ResultTexture, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
     glBindVertexArray(this->VertexArray);
+    this->BeginPass(CompositePass);
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    this->EndPass();
     glBindVertexArray(0);
     glBindImageTexture(1, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
   }
@@ -717,7 +737,9 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
     state->vtkglEnable(GL_BLEND);
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glBindVertexArray(this->VertexArray);
+    this->BeginPass(ResolvePass);
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    this->EndPass();
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     glBindVertexArray(0);
     if (useDepth)
@@ -727,8 +749,55 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   }
   this->ReadCounters();
   this->UnbindBuffers();
+  this->ReadPassTimes();
   vtkOpenGLStaticCheckErrorMacro("failed after the ray-casting passes");
   return true;
+}
+
+// One GL_TIME_ELAPSED query per pass, only when profiling: finishing each pass and
+// waiting for the results stalls the pipeline, which an ordinary frame must not do.
+// Queries of this target cannot nest, so the passes are timed one after the other.
+void vtkHexVolumeRayCastPasses::BeginPass(int pass)
+{
+  if (!this->Profile)
+  {
+    return;
+  }
+  if (!this->Queries[pass])
+  {
+    glGenQueries(1, &this->Queries[pass]);
+  }
+  // What came before (the scene's own draws, the depth copy) is not this pass's time.
+  glFinish();
+  glBeginQuery(GL_TIME_ELAPSED, this->Queries[pass]);
+  this->QueryIssued[pass] = true;
+}
+
+void vtkHexVolumeRayCastPasses::EndPass()
+{
+  if (this->Profile)
+  {
+    // Finished inside the query: a renderer that defers the work to a flush (llvmpipe
+    // rasterizes a draw only then) would otherwise end the query before the pass ran
+    // (the composite draw measured 50 us instead of 0.6 ms at 512x512 there).
+    glFinish();
+    glEndQuery(GL_TIME_ELAPSED);
+  }
+}
+
+// After the frame's last pass (the counters have been read, so the GPU is done or
+// nearly): wait for each query issued this frame.
+void vtkHexVolumeRayCastPasses::ReadPassTimes()
+{
+  for (int pass = 0; pass < NumberOfPasses; ++pass)
+  {
+    GLuint64 ns = 0;
+    if (this->QueryIssued[pass])
+    {
+      glGetQueryObjectui64v(this->Queries[pass], GL_QUERY_RESULT, &ns);
+    }
+    this->PassTimes[pass] = 1e-9 * static_cast<double>(ns);
+  }
 }
 
 void vtkHexVolumeRayCastPasses::ReadCounters()
@@ -861,8 +930,17 @@ void vtkHexVolumeRayCastPasses::Release()
     {
       glDeleteVertexArrays(1, &this->VertexArray);
     }
+    for (GLuint query : this->Queries)
+    {
+      if (query)
+      {
+        glDeleteQueries(1, &query);
+      }
+    }
     this->ReleaseDepth();
   }
+  std::fill(std::begin(this->Queries), std::end(this->Queries), 0u);
+  std::fill(std::begin(this->QueryIssued), std::end(this->QueryIssued), false);
   std::fill(std::begin(this->Buffers), std::end(this->Buffers), 0u);
   this->HeadTexture = 0;
   this->ResultTexture = 0;

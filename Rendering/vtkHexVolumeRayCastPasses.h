@@ -76,7 +76,23 @@ public:
     StepLimitHits,
     CellSegments,
     SuspendedRays, // rays the last dispatch of a resumable resolve left to the next
+    // Counted only by a shader variant compiled with HV_PROFILE (SetProfile); zero
+    // otherwise. Each invocation sums them locally and adds them once at its end.
+    IntegratedPieces,      // pieces integrated (IntegratePiece calls)
+    PatchTests,            // ray/bilinear-patch tests of the walk (faces tried for an exit)
+    TransferFunctionReads, // floats read from the transfer-function nodes by the integration
+    PsiTableReads,         // floats read from the psi table (4 per lookup)
+    CoveredPixels,         // pixels whose ray has at least one boundary crossing
     NumberOfCounters
+  };
+
+  /// The passes timed by SetProfile(true).
+  enum Pass
+  {
+    BoundaryPass = 0,
+    ResolvePass, // every compute dispatch of a resumable resolve, or the fragment resolve
+    CompositePass, // the draw of a resumable resolve's finished rays (none otherwise)
+    NumberOfPasses
   };
 
   /**
@@ -207,10 +223,28 @@ public:
   int GetNumberOfDispatches() const { return this->Dispatches; }
   int GetNumberOfBands() const { return this->Bands; }
 
+  /**
+   * Profile the frames (default off): each pass is timed with a GL_TIME_ELAPSED
+   * query, the pass finished (glFinish) before the query ends and the previous work
+   * before it begins, and the queries read back at the end of Render(): stalls, which
+   * is why it is optional.
+   * The profile counters are counted by the mapper's HV_PROFILE shader variant, which
+   * the mapper asks for with its definitions; this only times.
+   */
+  void SetProfile(bool profile) { this->Profile = profile; }
+  bool GetProfile() const { return this->Profile; }
+  /// GPU seconds of each pass of the last Render() (0 when not profiled, or not run).
+  double GetPassTime(int pass) const { return this->PassTimes[pass]; }
+
   /// Counters read back after the last Render().
   const std::array<unsigned int, NumberOfCounters>& GetCounters() const { return this->Counters; }
   /// Zero the counters, for a frame that draws nothing (a transparent volume).
-  void ClearCounters() { this->Counters.fill(0u); }
+  void ClearCounters()
+  {
+    this->Counters.fill(0u);
+    this->PassTimes.fill(0.0);
+    this->Dispatches = this->Bands = 0;
+  }
   /// Fragment capacity of the crossing list (grows with the need).
   long long GetFragmentCapacity() const { return this->FragmentCapacity; }
 
@@ -233,6 +267,9 @@ private:
   bool ResolveResumable(ComputeProgram* resolve, int width, int height,
     const std::function<void(vtkShaderProgram*)>& prepare, std::string& error);
   void ReadCounters();
+  void BeginPass(int pass);
+  void EndPass();
+  void ReadPassTimes();
   void CaptureDepth(int x0, int y0, int width, int height);
   void ReleaseDepth();
   void BindBuffers();
@@ -261,6 +298,10 @@ private:
   bool Supported = false;
   std::string SupportError;
   std::array<unsigned int, NumberOfCounters> Counters{};
+  bool Profile = false;
+  unsigned int Queries[NumberOfPasses] = {}; // GL_TIME_ELAPSED, made on the first profiled frame
+  bool QueryIssued[NumberOfPasses] = {};
+  std::array<double, NumberOfPasses> PassTimes{};
 };
 
 #endif

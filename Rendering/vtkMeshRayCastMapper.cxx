@@ -278,6 +278,16 @@ void vtkMeshRayCastMapper::ReportCounters(double start)
   this->LastNumberOfTruncatedPixels = counters[Passes::TruncatedPixels];
   this->LastNumberOfStepLimitHits = counters[Passes::StepLimitHits];
   this->LastNumberOfCellSegments = counters[Passes::CellSegments];
+  this->LastNumberOfIntegratedPieces = counters[Passes::IntegratedPieces];
+  this->LastNumberOfPatchTests = counters[Passes::PatchTests];
+  this->LastNumberOfTransferFunctionReads = counters[Passes::TransferFunctionReads];
+  this->LastNumberOfPsiTableReads = counters[Passes::PsiTableReads];
+  this->LastNumberOfCoveredPixels = counters[Passes::CoveredPixels];
+  this->LastNumberOfDispatches = this->Base->GL.GetNumberOfDispatches();
+  this->LastNumberOfBands = this->Base->GL.GetNumberOfBands();
+  this->LastBoundaryPassTime = this->Base->GL.GetPassTime(Passes::BoundaryPass);
+  this->LastResolvePassTime = this->Base->GL.GetPassTime(Passes::ResolvePass);
+  this->LastCompositePassTime = this->Base->GL.GetPassTime(Passes::CompositePass);
   this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
 }
 
@@ -313,7 +323,11 @@ void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   };
   std::string error;
   static const std::string common = Passes::CommonDefinitions();
-  if (!b.GL.Render(ren, b.Shaders, common + this->GetShaderDefinitions(),
+  // The profile variant is a program of its own (another definitions string): the
+  // ordinary one compiles no counting code.
+  b.GL.SetProfile(this->Profile);
+  const std::string profile = this->Profile ? Passes::Define("HV_PROFILE", 1) : std::string();
+  if (!b.GL.Render(ren, b.Shaders, common + this->GetShaderDefinitions() + profile,
         this->GetBoundaryMode(), this->GetNumberOfBoundaryVertices(), this->UseDepthBuffer, setUniforms, error))
   {
     vtkErrorMacro(<< error);
@@ -329,6 +343,7 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaximumBufferSize: " << this->MaximumBufferSize << "\n";
   os << indent << "UseDepthBuffer: " << this->UseDepthBuffer << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "Profile: " << this->Profile << "\n";
   os << indent << "NumberOfCells: " << this->NumberOfCells << "\n";
   os << indent << "UploadedBytes: " << this->UploadedBytes << " (" << this->GetUploadedBytesPerCell()
      << " per cell)\n";
@@ -336,4 +351,16 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ScalarUploadCount: " << this->ScalarUploadCount << "\n";
   os << indent << "TransferFunctionUploadCount: " << this->TransferFunctionUploadCount << "\n";
   os << indent << "PsiTableUploadCount: " << this->PsiTableUploadCount << "\n";
+  if (this->Profile)
+  {
+    os << indent << "LastBoundaryPassTime: " << this->LastBoundaryPassTime << "\n";
+    os << indent << "LastResolvePassTime: " << this->LastResolvePassTime << "\n";
+    os << indent << "LastCompositePassTime: " << this->LastCompositePassTime << "\n";
+    os << indent << "LastNumberOfIntegratedPieces: " << this->LastNumberOfIntegratedPieces << "\n";
+    os << indent << "LastNumberOfPatchTests: " << this->LastNumberOfPatchTests << "\n";
+    os << indent << "LastNumberOfTransferFunctionReads: " << this->LastNumberOfTransferFunctionReads << "\n";
+    os << indent << "LastNumberOfPsiTableReads: " << this->LastNumberOfPsiTableReads << "\n";
+    os << indent << "LastNumberOfCoveredPixels: " << this->LastNumberOfCoveredPixels << "\n";
+  }
+  os << indent << "LastNumberOfDispatches: " << this->LastNumberOfDispatches << "\n";
 }

@@ -68,6 +68,21 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Profile the frames (default off): each pass is timed on the GPU (GL_TIME_ELAPSED
+   * queries around passes finished with glFinish, waited for at the end of the frame:
+   * stalls, hence off by default), and
+   * the resolve runs a shader variant compiled with HV_PROFILE that also counts the
+   * pieces integrated, the patch tests, the storage reads of the integration and the
+   * covered pixels (GetLastBoundaryPassTime() ... GetLastNumberOfCoveredPixels()).
+   * Without it no counting code is compiled, and the image is the same either way.
+   */
+  vtkSetMacro(Profile, bool);
+  vtkGetMacro(Profile, bool);
+  vtkBooleanMacro(Profile, bool);
+  ///@}
+
+  ///@{
   /// Component of a multi-component array; -1 (default) takes the magnitude.
   vtkSetClampMacro(ScalarComponent, int, -1, 1023);
   vtkGetMacro(ScalarComponent, int);
@@ -112,6 +127,46 @@ public:
   vtkGetMacro(LastNumberOfStepLimitHits, vtkIdType);
   vtkGetMacro(LastNumberOfCellSegments, vtkIdType);
   vtkGetMacro(LastRenderTime, double);
+  ///@}
+
+  ///@{
+  /**
+   * Of the last frame, when Profile is on (0 otherwise): GPU seconds of the boundary
+   * pass (crossing lists, with its retry if the list overflowed), of the resolve (all
+   * its compute dispatches, or the fragment resolve) and of the composite draw of the
+   * finished rays (a resumable resolve only; 0 for a fragment resolve, which
+   * composites as it goes).
+   */
+  vtkGetMacro(LastBoundaryPassTime, double);
+  vtkGetMacro(LastResolvePassTime, double);
+  vtkGetMacro(LastCompositePassTime, double);
+  ///@}
+
+  ///@{
+  /// Compute dispatches of the last frame's resumable resolve, and the bands of rows
+  /// it was split in (0 for a fragment resolve); counted with or without Profile.
+  vtkGetMacro(LastNumberOfDispatches, int);
+  vtkGetMacro(LastNumberOfBands, int);
+  ///@}
+
+  ///@{
+  /**
+   * Profile counters of the last frame (Profile on; 0 otherwise), summed over all rays.
+   * IntegratedPieces: pieces integrated (a cell segment is cut into pieces at the
+   * transfer function's nodes and the cubic's extrema). PatchTests: ray/bilinear-patch
+   * intersection tests of the walk's exit searches (6 per cell tried, the walk back to
+   * a ray origin inside the mesh included). TransferFunctionReads
+   * and PsiTableReads: floats the integration reads from the transfer-function node
+   * table (5 per node loaded, 1 per node probed by a search) and from the psi table (4
+   * per lookup). CoveredPixels: pixels whose ray crosses the mesh boundary. Counted by
+   * the hexahedral resolve; the tetrahedral one counts none of these (0). The GPU
+   * counters are 32-bit: a frame of more than 2^32 reads would wrap.
+   */
+  vtkGetMacro(LastNumberOfIntegratedPieces, vtkIdType);
+  vtkGetMacro(LastNumberOfPatchTests, vtkIdType);
+  vtkGetMacro(LastNumberOfTransferFunctionReads, vtkIdType);
+  vtkGetMacro(LastNumberOfPsiTableReads, vtkIdType);
+  vtkGetMacro(LastNumberOfCoveredPixels, vtkIdType);
   ///@}
 
   /// Shader variants linked on the current window (one per distinct set of compiled
@@ -172,6 +227,7 @@ protected:
   double EarlyRayTerminationOpacity = 0.999;
   vtkIdType MaximumBufferSize = 0;
   bool UseDepthBuffer = true;
+  bool Profile = false;
   int ScalarComponent = -1;
 
   int GeometryUploadCount = 0;
@@ -186,6 +242,16 @@ protected:
   vtkIdType LastNumberOfStepLimitHits = 0;
   vtkIdType LastNumberOfCellSegments = 0;
   double LastRenderTime = 0.0;
+  double LastBoundaryPassTime = 0.0;
+  double LastResolvePassTime = 0.0;
+  double LastCompositePassTime = 0.0;
+  int LastNumberOfDispatches = 0;
+  int LastNumberOfBands = 0;
+  vtkIdType LastNumberOfIntegratedPieces = 0;
+  vtkIdType LastNumberOfPatchTests = 0;
+  vtkIdType LastNumberOfTransferFunctionReads = 0;
+  vtkIdType LastNumberOfPsiTableReads = 0;
+  vtkIdType LastNumberOfCoveredPixels = 0;
 
 private:
   vtkMeshRayCastMapper(const vtkMeshRayCastMapper&) = delete;

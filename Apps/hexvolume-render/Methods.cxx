@@ -39,6 +39,24 @@ bool hexvolume::IsReferenceMethod(const std::string& name)
   return name == kReferenceMethod;
 }
 
+bool hexvolume::IsMeshMethod(const std::string& name)
+{
+  if (IsReferenceMethod(name) || IsVtkMethod(name))
+  {
+    return false;
+  }
+  switch (vtkHexVolumeMapper::GetMethodFromName(name.c_str()))
+  {
+    case vtkHexVolumeMapper::QUADRATURE:
+    case vtkHexVolumeMapper::ADAPTIVE_LINEAR:
+    case vtkHexVolumeMapper::TETRAHEDRA_5:
+    case vtkHexVolumeMapper::TETRAHEDRA_6:
+      return true;
+    default:
+      return false;
+  }
+}
+
 const char* hexvolume::MethodDescription(const std::string& name)
 {
   if (IsReferenceMethod(name))

@@ -18,6 +18,10 @@ bool IsMethod(const std::string& name);
 /// Whether the method is vtkHexahedralReferenceRenderer rather than a vtkHexVolumeMapper method.
 bool IsReferenceMethod(const std::string& name);
 
+/// Whether the method renders with one of the mesh ray casters (vtkMeshRayCastMapper:
+/// the hexahedral and tetrahedral methods), which --profile can profile.
+bool IsMeshMethod(const std::string& name);
+
 /// The method's line in --help.
 const char* MethodDescription(const std::string& name);
 }

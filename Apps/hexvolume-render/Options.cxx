@@ -214,6 +214,13 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
       [&o](Value, Value v) { o.Output = v; } },
     { "--json", nullptr, nullptr, "print the timings as one JSON object",
       [&o](Value, Value) { o.Json = true; } },
+    { "--profile", nullptr, nullptr,
+      "profile the frames (quadrature, adaptive, tet5, tet6): GPU time of each\n"
+      "pass (boundary, resolve, composite), dispatches, and the work counted\n"
+      "by the profile shader variant (segments, pieces, patch tests, storage\n"
+      "reads), each the median over the timed frames; its queries stall, so\n"
+      "the times per frame are a little longer than without",
+      [&o](Value, Value) { o.Profile = true; } },
     { "--list-methods", nullptr, nullptr, "print the method names, one per line, and exit",
       [&action](Value, Value) { action = Action::ListMethods; } },
     { "--help", "-h", nullptr, "this text", [&action](Value, Value) { action = Action::PrintHelp; } },
@@ -325,6 +332,10 @@ hexvolume::Action hexvolume::ParseOptions(int argc, char* argv[], Options& optio
   {
     // Nothing failed, so vtksys stopped at an option with no value: the last argument.
     throw InputError("option " + std::string(argv[argc - 1]) + " needs a value");
+  }
+  if (action == Action::Render && options.Profile && !IsMeshMethod(options.Method))
+  {
+    throw InputError("--profile needs a mesh method (quadrature, adaptive, tet5, tet6), not '" + options.Method + "'");
   }
   return action;
 }

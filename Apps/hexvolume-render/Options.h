@@ -32,6 +32,7 @@ struct Options
   bool CameraPath = false; // the frames turn the camera once around the mesh
   bool CompareReference = false;
   bool Json = false;
+  bool Profile = false; // time the passes and count the work (mesh methods)
 };
 
 /// What the command line asks for.

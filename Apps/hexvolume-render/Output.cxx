@@ -10,11 +10,41 @@
 #include "vtkPNGWriter.h"
 #include "vtkPremultipliedOverBackground.h"
 
+#include <cmath>
 #include <ostream>
 #include <string>
 
 namespace
 {
+double Per(double a, double b)
+{
+  return b > 0.0 ? a / b : 0.0;
+}
+
+// A count (a median of counts: a whole number, or half one), whole in the output.
+long long Count(double median)
+{
+  return std::llround(median);
+}
+
+// --profile: the split of the frame and the work per covered pixel and per segment.
+void PrintProfileJson(std::ostream& os, const hexvolume::ProfileResult& p)
+{
+  os << ", \"profile\": {\"statistic\": \"median over the timed frames\", \"boundary_s\": " << p.BoundaryPass
+     << ", \"resolve_s\": " << p.ResolvePass << ", \"composite_s\": " << p.CompositePass
+     << ", \"dispatches\": " << Count(p.Dispatches) << ", \"crossings\": " << Count(p.Crossings)
+     << ", \"covered_pixels\": " << Count(p.CoveredPixels) << ", \"cell_segments\": " << Count(p.CellSegments)
+     << ", \"integrated_pieces\": " << Count(p.IntegratedPieces) << ", \"patch_tests\": " << Count(p.PatchTests)
+     << ", \"tf_reads\": " << Count(p.TransferFunctionReads) << ", \"psi_reads\": " << Count(p.PsiTableReads)
+     << ", \"segments_per_pixel\": " << Per(p.CellSegments, p.CoveredPixels)
+     << ", \"resolve_us_per_pixel\": " << 1e6 * Per(p.ResolvePass, p.CoveredPixels)
+     << ", \"resolve_ns_per_segment\": " << 1e9 * Per(p.ResolvePass, p.CellSegments)
+     << ", \"pieces_per_segment\": " << Per(p.IntegratedPieces, p.CellSegments)
+     << ", \"patch_tests_per_segment\": " << Per(p.PatchTests, p.CellSegments)
+     << ", \"tf_reads_per_segment\": " << Per(p.TransferFunctionReads, p.CellSegments)
+     << ", \"psi_reads_per_segment\": " << Per(p.PsiTableReads, p.CellSegments) << "}";
+}
+
 std::string JsonString(const std::string& s)
 {
   std::string out = "\"";
@@ -72,6 +102,10 @@ void hexvolume::PrintReport(
     {
       os << ", \"rmse\": " << result.RMSE << ", \"max_error\": " << result.MaximumError;
     }
+    if (result.Profile.Measured)
+    {
+      PrintProfileJson(os, result.Profile);
+    }
     os << ", \"renderer\": " << JsonString(result.Renderer) << ", \"output\": " << JsonString(o.Output) << "}\n";
   }
   else
@@ -83,5 +117,16 @@ void hexvolume::PrintReport(
       os << ", RMSE " << result.RMSE << "/255 (max " << result.MaximumError << ") against the reference";
     }
     os << " -> " << o.Output << "\n";
+    if (result.Profile.Measured)
+    {
+      const hexvolume::ProfileResult& p = result.Profile;
+      os << "profile (median of " << result.Frames << " frames): boundary " << p.BoundaryPass << " s, resolve "
+         << p.ResolvePass << " s (" << Count(p.Dispatches) << " dispatches), composite " << p.CompositePass << " s; "
+         << Count(p.CoveredPixels) << " covered pixels, " << Count(p.CellSegments) << " segments ("
+         << Per(p.CellSegments, p.CoveredPixels) << " per pixel), per segment: " << Per(p.IntegratedPieces, p.CellSegments)
+         << " pieces, " << Per(p.PatchTests, p.CellSegments) << " patch tests, "
+         << Per(p.TransferFunctionReads, p.CellSegments) << " transfer-function and "
+         << Per(p.PsiTableReads, p.CellSegments) << " psi-table floats read\n";
+    }
   }
 }

@@ -11,11 +11,14 @@
 #include "vtkDataArray.h"
 #include "vtkHexVolumeImageComparison.h"
 #include "vtkHexVolumeMapper.h"
+#include "vtkHexahedralRayCastMapper.h"
 #include "vtkHexahedralReferenceRenderer.h"
+#include "vtkMeshRayCastMapper.h"
 #include "vtkNew.h"
 #include "vtkPremultipliedOverBackground.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkTetrahedralRayCastMapper.h"
 #include "vtkTimerLog.h"
 #include "vtkVolume.h"
 #include "vtkWindowToImageFilter.h"
@@ -68,8 +71,55 @@ vtkSmartPointer<vtkHexVolumeMapper> MakeHexVolumeMapper(const Scene& scene, cons
     mapper->SetScalarModeToUsePointFieldData();
   }
   mapper->SelectScalarArray(scene.Array->GetName());
+  // Both mesh mappers, so that a fallback between them is profiled too.
+  mapper->GetHexahedralMapper()->SetProfile(o.Profile);
+  mapper->GetTetrahedralMapper()->SetProfile(o.Profile);
   return mapper;
 }
+
+double Median(std::vector<double> values)
+{
+  if (values.empty())
+  {
+    return 0.0;
+  }
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// The profile of each timed frame, as the mapper left it; their medians, one by one.
+struct ProfileFrames
+{
+  std::vector<double> Values[11];
+
+  void Add(vtkMeshRayCastMapper* m)
+  {
+    const double v[11] = { m->GetLastBoundaryPassTime(), m->GetLastResolvePassTime(),
+      m->GetLastCompositePassTime(), double(m->GetLastNumberOfDispatches()), double(m->GetLastNumberOfCrossings()),
+      double(m->GetLastNumberOfCoveredPixels()), double(m->GetLastNumberOfCellSegments()),
+      double(m->GetLastNumberOfIntegratedPieces()), double(m->GetLastNumberOfPatchTests()),
+      double(m->GetLastNumberOfTransferFunctionReads()), double(m->GetLastNumberOfPsiTableReads()) };
+    for (int k = 0; k < 11; ++k)
+    {
+      this->Values[k].push_back(v[k]);
+    }
+  }
+
+  hexvolume::ProfileResult Medians() const
+  {
+    hexvolume::ProfileResult p;
+    double* out[11] = { &p.BoundaryPass, &p.ResolvePass, &p.CompositePass, &p.Dispatches, &p.Crossings,
+      &p.CoveredPixels, &p.CellSegments, &p.IntegratedPieces, &p.PatchTests, &p.TransferFunctionReads,
+      &p.PsiTableReads };
+    for (int k = 0; k < 11; ++k)
+    {
+      *out[k] = Median(this->Values[k]);
+    }
+    p.Measured = !this->Values[0].empty();
+    return p;
+  }
+};
 
 vtkSmartPointer<vtkImageData> GrabFrame(vtkRenderWindow* window)
 {
@@ -164,6 +214,7 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
   result.Frame = GrabFrame(window);
   result.Renderer = RendererString(window);
   std::vector<double> times;
+  ProfileFrames profile;
   for (int i = 0; i < o.Frames; ++i)
   {
     if (o.CameraPath)
@@ -174,11 +225,16 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
     start = vtkTimerLog::GetUniversalTime();
     window->Render();
     times.push_back(vtkTimerLog::GetUniversalTime() - start);
+    // The mesh mapper the frame was drawn with (the method's, or its fallback).
+    vtkMeshRayCastMapper* mesh = ours ? vtkMeshRayCastMapper::SafeDownCast(ours->GetActiveMapper()) : nullptr;
+    if (o.Profile && mesh && mesh->GetProfile())
+    {
+      profile.Add(mesh);
+    }
   }
-  std::sort(times.begin(), times.end());
   result.Frames = o.Frames;
-  result.TimePerFrame = times.size() % 2 ? times[times.size() / 2]
-                                         : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  result.TimePerFrame = Median(times);
+  result.Profile = profile.Medians();
   if (ours)
   {
     result.LostRays = ours->GetLastNumberOfLostRays();

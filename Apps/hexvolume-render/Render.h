@@ -16,6 +16,24 @@ namespace hexvolume
 struct Options;
 struct Scene;
 
+/// --profile: the split of a frame of a mesh method (vtkMeshRayCastMapper's profile),
+/// each value the median over the timed frames (the first frame is not among them).
+struct ProfileResult
+{
+  bool Measured = false;
+  double BoundaryPass = 0.0; // GPU seconds
+  double ResolvePass = 0.0;
+  double CompositePass = 0.0;
+  double Dispatches = 0.0;
+  double Crossings = 0.0;
+  double CoveredPixels = 0.0;
+  double CellSegments = 0.0;
+  double IntegratedPieces = 0.0;
+  double PatchTests = 0.0;
+  double TransferFunctionReads = 0.0; // floats
+  double PsiTableReads = 0.0;         // floats
+};
+
 struct RenderResult
 {
   vtkSmartPointer<vtkImageData> Image; // premultiplied float RGBA (the CPU reference)
@@ -29,6 +47,7 @@ struct RenderResult
   bool Compared = false;       // --compare-reference: the first frame against the reference
   double RMSE = 0.0;           // 8-bit RGB, in 1/255
   double MaximumError = 0.0;
+  ProfileResult Profile;       // --profile
 };
 
 /**

@@ -18,6 +18,15 @@
 #define HV_ADAPTIVE_LINEAR 1
 #define HV_INTEGRATION_METHOD HV_ADAPTIVE_LINEAR
 #endif
+#ifdef HV_PROFILE
+// The profile variant's counts of this invocation (vtkMeshRayCastMapper::SetProfile):
+// plain sums, which the including shader adds into Counters once at its end (an atomic
+// per piece would cost more than the piece). Not compiled otherwise.
+uint ProfilePieces = 0u;       // IntegratePiece calls
+uint ProfilePatchTests = 0u;   // ray/patch tests, counted by the including shader
+uint ProfileNodeReads = 0u;    // floats read from TFNodes
+uint ProfilePsiReads = 0u;     // floats read from PsiTable
+#endif
 const float QuadratureNodes[HV_QUADRATURE_ORDER] = float[HV_QUADRATURE_ORDER](HV_QUADRATURE_NODES);
 const float QuadratureWeights[HV_QUADRATURE_ORDER] = float[HV_QUADRATURE_ORDER](HV_QUADRATURE_WEIGHTS);
 
@@ -251,6 +260,9 @@ float FindCubicCrossing(vec4 c, float lo, float hi, float fLo, float fHi, float 
 //------------------------------------------------------------------------------
 float NodeScalar(int i)
 {
+#ifdef HV_PROFILE
+  ProfileNodeReads += 1u;
+#endif
   return TFNodes[5 * i];
 }
 
@@ -303,6 +315,9 @@ struct TransferFunctionNode
 
 TransferFunctionNode LoadNode(int i)
 {
+#ifdef HV_PROFILE
+  ProfileNodeReads += 5u;
+#endif
   TransferFunctionNode node;
   node.Scalar = TFNodes[5 * i];
   node.Tau = TFNodes[5 * i + 1];
@@ -514,6 +529,9 @@ float LookupPsi(float tauFrontTimesD, float tauBackTimesD)
   int j0 = min(int(gb), size - 2);
   float u = gf - float(i0);
   float v = gb - float(j0);
+#ifdef HV_PROFILE
+  ProfilePsiReads += 4u;
+#endif
   float p00 = PsiTable[j0 * size + i0];
   float p10 = PsiTable[j0 * size + i0 + 1];
   float p01 = PsiTable[(j0 + 1) * size + i0];
@@ -523,6 +541,9 @@ float LookupPsi(float tauFrontTimesD, float tauBackTimesD)
 
 PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear tfi)
 {
+#ifdef HV_PROFILE
+  ++ProfilePieces;
+#endif
 #if HV_INTEGRATION_METHOD == HV_QUADRATURE
   return IntegratePieceQuadrature(c, la, lb, L, tfi);
 #else

@@ -113,6 +113,9 @@ void ConsiderFace(inout CrossingChoice choice, Cell c, int f, int entryFace, vec
 {
   Face face = CellFace(c, f);
   vec3 hit0, hit1;
+#ifdef HV_PROFILE
+  ++ProfilePatchTests;
+#endif
   int n = IntersectFace(o, d, face, hit0, hit1);
   float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
   float slack = (f == entryFace || strict) ? -CrossingTolerance : CrossingTolerance;
@@ -528,6 +531,18 @@ void main()
   {
     atomicAdd(Counters[HV_COUNTER_CELL_SEGMENTS], CellSegments);
   }
+#ifdef HV_PROFILE
+  // The profile variant's sums (vtkHexVolumeNumerics.glsl), once per invocation; a
+  // pixel is covered once, by its band's first dispatch.
+  atomicAdd(Counters[HV_COUNTER_INTEGRATED_PIECES], ProfilePieces);
+  atomicAdd(Counters[HV_COUNTER_PATCH_TESTS], ProfilePatchTests);
+  atomicAdd(Counters[HV_COUNTER_TRANSFER_FUNCTION_READS], ProfileNodeReads);
+  atomicAdd(Counters[HV_COUNTER_PSI_TABLE_READS], ProfilePsiReads);
+  if (Resuming == 0 && head != 0u)
+  {
+    atomicAdd(Counters[HV_COUNTER_COVERED_PIXELS], 1u);
+  }
+#endif
   if (r.Phase == kPhaseDone)
   {
     FinishRay(pixel, vec4(r.Acc.Color, 1.0 - r.Acc.Transmittance));

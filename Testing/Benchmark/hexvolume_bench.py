@@ -11,6 +11,13 @@ as users get them (tetrahedralised, or resampled), with the same transfer functi
 (for vtkGPUVolumeRayCastMapper the opacity is converted to its convention:
 alpha_img = 1 - exp(-alpha), docs/optical-model.md).
 
+The profile series (--profile, or --series profile) renders the camera path again with
+the mesh mappers' Profile switch on (vtkMeshRayCastMapper): per frame the GPU time of
+each pass (GL_TIME_ELAPSED: boundary, resolve, composite), the dispatches, and what
+the profile shader variant counts (segments, pieces, patch tests, transfer-function
+and psi-table floats read, covered pixels); each value is the median over the path,
+and the work is given per covered pixel and per segment.
+
 The gpu-match series renders one 128^3 grid, resampled from a real dataset, with
 regular-post and with vtkGPUVolumeRayCastMapper at the same sample distance in the
 same window, alternately at every camera position, and reports the ratio of their
@@ -430,6 +437,78 @@ def measure(stage, grid, array, prop, make, frames, reference=None):
     return row
 
 
+# The mesh mappers' profile (vtkMeshRayCastMapper::SetProfile), per frame.
+PROFILE_GETTERS = {
+    "boundary_s": "GetLastBoundaryPassTime", "resolve_s": "GetLastResolvePassTime",
+    "composite_s": "GetLastCompositePassTime", "dispatches": "GetLastNumberOfDispatches",
+    "crossings": "GetLastNumberOfCrossings", "covered_pixels": "GetLastNumberOfCoveredPixels",
+    "cell_segments": "GetLastNumberOfCellSegments", "pieces": "GetLastNumberOfIntegratedPieces",
+    "patch_tests": "GetLastNumberOfPatchTests", "tf_reads": "GetLastNumberOfTransferFunctionReads",
+    "psi_reads": "GetLastNumberOfPsiTableReads"}
+# The rows the profile series profiles when --methods does not choose them.
+PROFILE_METHODS = ("hex-adaptive", "hex-quadrature-4", "tet5")
+
+
+def is_mesh_row(name):
+    """Rows drawn by a vtkMeshRayCastMapper (the ones with a Profile switch)."""
+    return name.startswith("hex-") or name.startswith("tet")
+
+
+def lit_pixels(image):
+    rgb = vtk_to_numpy(image.GetPointData().GetScalars())[:, :3]
+    return int(np.count_nonzero(rgb.any(axis=1)))
+
+
+def measure_profile(stage, grid, array, prop, make, frames):
+    """The camera path with the mapper's Profile on: the median of each pass time and
+    counter over the frames after the first (which compiles the profile variant), and
+    the work per covered pixel and per segment. The tetrahedral resolve counts no
+    pieces, patch tests or covered pixels: its covered pixels are the lit pixels
+    (over black) of each frame, read back after the frame's time is taken, marked so."""
+    camera = stage.renderer.GetActiveCamera()
+    aim_camera(camera, grid.GetBounds())
+    errors = []
+    mapper, method_prop, _, stats = make(grid, array, prop)
+    mapper.ProfileOn()
+    watch_errors(mapper, errors)
+    stage.volume.SetMapper(mapper)
+    stage.volume.SetProperty(method_prop)
+    row = {"first_frame_s": stage.render()}
+    count_lit = not mapper.GetLastNumberOfCoveredPixels()
+    times, values, lit = [], {k: [] for k in PROFILE_GETTERS}, []
+    for _ in range(frames):
+        camera.Azimuth(360.0 / frames)
+        times.append(stage.render())
+        for key, getter in PROFILE_GETTERS.items():
+            values[key].append(getattr(mapper, getter)())
+        if count_lit:
+            lit.append(lit_pixels(stage.grab()))
+    row["median_frame_s"] = statistics.median(times)
+    # Times: the median; counts: the lower median, a count one of the frames had.
+    row.update({k: statistics.median(v) if k.endswith("_s") else statistics.median_low(v) for k, v in values.items()})
+    if not row["patch_tests"]:
+        for key in ("pieces", "patch_tests", "tf_reads", "psi_reads"):
+            row[key] = ""  # not counted by this resolve (the tetrahedral one)
+    row["covered_source"] = "counted"
+    if count_lit:
+        row["covered_pixels"] = statistics.median_low(lit)
+        row["covered_source"] = "lit"
+    row["passes_s"] = row["boundary_s"] + row["resolve_s"] + row["composite_s"]
+
+    def per(a, b, scale=1.0):
+        return scale * row[a] / row[b] if row[a] != "" and row[b] else ""
+    row["segments_per_pixel"] = per("cell_segments", "covered_pixels")
+    row["resolve_us_per_pixel"] = per("resolve_s", "covered_pixels", 1e6)
+    row["resolve_ns_per_segment"] = per("resolve_s", "cell_segments", 1e9)
+    for key in ("pieces", "patch_tests", "tf_reads", "psi_reads"):
+        row[key + "_per_segment"] = per(key, "cell_segments")
+    row["lost_rays"] = stats().get("lost_rays", 0)
+    row["errors"] = len(errors)
+    mapper.ReleaseGraphicsResources(stage.window)
+    stage.volume.SetMapper(None)
+    return row
+
+
 def measure_side_by_side(stage, grid, array, prop, n, frames):
     """regular-post and vtkGPUVolumeRayCastMapper on one resampled n^3 grid, at the same
     sample distance (half the smallest spacing) in the same window: each in its own
@@ -534,7 +613,12 @@ def table_timings(grid, array, prop):
 COLUMNS = ["series", "dataset", "cells", "grid", "method", "family", "size", "prep_s", "first_frame_s",
            "median_frame_s", "max_frame_s", "fps", "bytes_per_cell", "bytes_total", "rmse", "max_error", "psnr", "lost_rays",
            "cell_segments", "table_build_s", "sample_distance", "time_ratio", "rmse_vs_vtk_gpu", "max_vs_vtk_gpu",
-           "rmse_difference", "rss_mib", "errors"]
+           "rmse_difference", "rss_mib", "errors",
+           # profile series
+           "passes_s", "boundary_s", "resolve_s", "composite_s", "dispatches", "crossings", "covered_pixels",
+           "covered_source", "pieces", "patch_tests", "tf_reads", "psi_reads", "segments_per_pixel",
+           "resolve_us_per_pixel", "resolve_ns_per_segment", "pieces_per_segment", "patch_tests_per_segment",
+           "tf_reads_per_segment", "psi_reads_per_segment"]
 
 
 def fmt(value, digits=3):
@@ -737,7 +821,8 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
     for series, title in (("accuracy", "Speed and accuracy"),
                           ("gpu-match", "One grid, one sample distance: regular-post and vtkGPUVolumeRayCastMapper"),
                           ("cli-match", "hexvolume-render's VTK-mapper methods against the rows above"),
-                          ("scaling-cells", "Scaling with cells"), ("scaling-image", "Scaling with image size")):
+                          ("scaling-cells", "Scaling with cells"), ("scaling-image", "Scaling with image size"),
+                          ("profile", "Profile: where a frame's time goes")):
         subset = [r for r in rows if r["series"] == series]
         if not subset:
             continue
@@ -755,6 +840,22 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                     "over the row's; rmse_difference: its RMSE minus the row's (/255).", ""]
             cols = ["dataset", "method", "size", "first_frame_s", "median_frame_s", "time_ratio", "rmse",
                     "max_error", "rmse_difference", "errors"]
+        elif series == "profile":
+            out += ["Profile switch on (vtkMeshRayCastMapper::SetProfile), median over the camera path after the "
+                    "first frame. Pass times: GPU seconds (GL_TIME_ELAPSED), boundary = crossing lists, resolve = "
+                    "all compute dispatches (hexahedra) or the fragment resolve (tetrahedra, which composites as it "
+                    "goes: no composite pass), composite = the draw of the finished rays; median_frame_s: wall "
+                    "time per frame with the queries' stall. Per segment: pieces integrated, ray/patch tests, "
+                    "floats read from the transfer-function nodes (tf) and the psi table (psi); the walk also "
+                    "loads one cell per segment (8 ids, 24 point coordinates, 8 point scalars, 1 neighbour), not "
+                    "counted. px: pixels whose ray crosses the mesh boundary, or where marked `lit` (the "
+                    "tetrahedral resolve counts none), the non-black pixels of each frame (fewer: a ray through "
+                    "transparent cells is black). The tetrahedral "
+                    "resolve counts no pieces, patch tests or reads (empty).", ""]
+            cols = ["dataset", "method", "size", "median_frame_s", "boundary_s", "resolve_s", "composite_s",
+                    "dispatches", "covered_pixels", "covered_source", "cell_segments", "segments_per_pixel",
+                    "resolve_us_per_pixel", "resolve_ns_per_segment", "pieces_per_segment", "patch_tests_per_segment",
+                    "tf_reads_per_segment", "psi_reads_per_segment", "errors"]
         elif series != "accuracy":
             cols = ["dataset", "cells", "method", "size", "first_frame_s", "median_frame_s", "cell_segments",
                     "bytes_total", "rss_mib", "errors"]
@@ -796,7 +897,11 @@ def main():
     parser.add_argument("--methods", help="comma-separated subset of method names")
     parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
     parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling",
-                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling (default: all)")
+                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,profile "
+                             "(default: all but profile)")
+    parser.add_argument("--profile", action="store_true",
+                        help="add the profile series: per-pass GPU times and work counters of the mesh methods "
+                             "(%s unless --methods chooses; smoke: always)" % ", ".join(PROFILE_METHODS))
     parser.add_argument("--match-dataset", default="bluntfin",
                         help="dataset of the gpu-match series (default bluntfin)")
     parser.add_argument("--cli-dataset", default="disk_out_ref",
@@ -829,9 +934,13 @@ def main():
     os.makedirs(args.output, exist_ok=True)
 
     series = set(args.series.split(","))
-    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling"}
+    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "profile"}
     if unknown:
         sys.exit("hexvolume_bench: unknown series: " + ", ".join(sorted(unknown)))
+    if args.profile or args.smoke:
+        series.add("profile")
+    profile_names = names if "profile" in series else []
+    profiled = [m for m in chosen if is_mesh_row(m[0]) and (args.methods or m[0] in PROFILE_METHODS)]
     if "accuracy" not in series:
         names = []
     if "scaling" not in series:
@@ -870,6 +979,19 @@ def main():
             rows.append(row)
             print("  %-26s first %7.3f s  median %7.3f s  RMSE %6.2f /255  max %5.0f" % (
                 method, row["first_frame_s"], row["median_frame_s"], row["rmse"], row["max_error"]), flush=True)
+
+    for name, grid, array in datasets(args.data, profile_names):
+        prop = volume_property(grid, array)
+        for method, family, make in profiled:
+            row = measure_profile(stage, grid, array, prop, make, frames)
+            row.update({"series": "profile", "dataset": name, "cells": grid.GetNumberOfCells(), "method": method,
+                        "family": family, "size": size})
+            rows.append(row)
+            print("  profile %-18s %s: boundary %6.3f  resolve %6.3f  composite %6.4f s  %3d dispatches  "
+                  "%s segments/px  %s pieces/segment  %s patch tests/segment" % (
+                      method, name, row["boundary_s"], row["resolve_s"], row["composite_s"], row["dispatches"],
+                      fmt(row["segments_per_pixel"], 1) or "-", fmt(row["pieces_per_segment"], 2) or "-",
+                      fmt(row["patch_tests_per_segment"], 1) or "-"), flush=True)
 
     if "cli-match" in series and not args.smoke:
         for name, grid, array in datasets(args.data, [n for n in names if n == args.cli_dataset]):

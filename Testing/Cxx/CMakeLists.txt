@@ -33,6 +33,7 @@ set(hexvolume_cxx_tests
   TestImageComparison.cxx
   TestLinearizedTransferFunction.cxx
   TestMeshRayCastMapperLifetime.cxx
+  TestMeshRayCastMapperProfile.cxx
   TestPartialPreIntegration.cxx
   TestPreIntegrationTable3D.cxx
   TestReferenceClosedForms.cxx
@@ -54,7 +55,7 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperDegenerateTransferFunctions TestHexahedralRayCastMapperGrazingRays
   TestHexahedralRayCastMapperNonFiniteScalars TestHexVolumeMapperLeftHandedTwins TestHexVolumeMapperScalarRange
   TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput TestGraphicsResources
-  TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces)
+  TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces TestMeshRayCastMapperProfile)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)

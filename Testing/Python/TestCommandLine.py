@@ -81,6 +81,24 @@ for method in ("quadrature", "vtk-projected-tetrahedra"):
 if not (errors["quadrature"] < 1.0 and errors["vtk-projected-tetrahedra"] > 5 * errors["quadrature"]):
     fail("RMSE against the reference: %r" % errors)
 
+# --profile: the pass times and the work counters in the JSON, consistent; refused for
+# a method it cannot profile.
+for method in ("adaptive", "tet5"):
+    rc, stdout, stderr = run("--method", method, "--size", "64x64", "--frames", "2", "--profile", "--json",
+                             "--output", os.path.join(out, "cli-profile-%s.png" % method))
+    if rc != 0:
+        fail("%s --profile: exit %d: %s" % (method, rc, stderr))
+    p = json.loads(stdout).get("profile")
+    print("%s --profile: %r" % (method, p))
+    if not p or p["boundary_s"] <= 0 or p["resolve_s"] <= 0 or p["cell_segments"] <= 0:
+        fail("%s --profile: pass times or segments missing: %r" % (method, p))
+    if method == "adaptive" and not (p["composite_s"] > 0 and p["dispatches"] >= 1 and p["covered_pixels"] > 0
+                                     and p["pieces_per_segment"] >= 1 and p["patch_tests_per_segment"] >= 6):
+        fail("adaptive --profile: counters inconsistent: %r" % p)
+rc, _, stderr = run("--method", "reference", "--profile", "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
+if rc != 2 or "--profile" not in stderr:
+    fail("--profile with the reference method: exit %d, %r" % (rc, stderr))
+
 # A real file with a named array.
 rc, stdout, stderr = run(os.path.join(data, "disk_out_ref", "disk_out_ref.ex2"), "--array", "Temp",
                          "--size", "32x32", "--output", os.path.join(out, "cli-disk.png"))
