@@ -16,6 +16,13 @@ regular-post and with vtkGPUVolumeRayCastMapper at the same sample distance in t
 same window, alternately at every camera position, and reports the ratio of their
 median times per frame.
 
+The long-rays series renders the built-in mesh refined to 63x252x63 and 80x320x80
+cells at 256x256, looking along its long (angular) direction as
+TestHexahedralRayCastMapperLongRays does (parallel projection along the chords of the
+band 0.55 <= |x| <= 0.75, level and tilted by 10 degrees), with hex-quadrature-4 and
+hex-adaptive, and reports the rays lost, stopped by the step limit and truncated, and
+the cell segments per pixel.
+
 Writes results.csv, results.md and PNG plots to the output folder (default bench/).
 Speeds are ratios from one run on one machine: read them as such.
 """
@@ -430,6 +437,52 @@ def measure(stage, grid, array, prop, make, frames, reference=None):
     return row
 
 
+# The long-rays series: the band of chords the view shows (centre x, half width) and
+# the tilts of the view, as in TestHexahedralRayCastMapperLongRays.
+LONG_RAYS_BAND = (-0.65, 0.1)
+LONG_RAYS_TILTS = (0.0, 10.0)
+LONG_RAYS_SIZE = 256
+
+
+def look_along_chords(camera, height, tilt):
+    """Parallel projection along +y, tilted up by `tilt` degrees, centred on the band at
+    half height: chords through the half x < 0 of the sector, 140-280 cells long."""
+    center, half_width = LONG_RAYS_BAND
+    t = math.radians(tilt)
+    camera.ParallelProjectionOn()
+    camera.SetParallelScale(half_width)
+    camera.SetFocalPoint(center, 0.0, 0.5 * height)
+    camera.SetPosition(center, -3.0 * math.cos(t), 0.5 * height - 3.0 * math.sin(t))
+    camera.SetViewUp(0, 0, 1)
+    camera.OrthogonalizeViewUp()
+    camera.SetClippingRange(1.0, 5.0)
+
+
+def measure_long_rays(stage, grid, prop, make, tilt):
+    """One view along the mesh's long direction: the first frame (uploads) and one more,
+    the counters of the second."""
+    camera = stage.renderer.GetActiveCamera()
+    look_along_chords(camera, 0.5, tilt)
+    errors = []
+    mapper, method_prop, _, _ = make(grid, "Scalar", prop)
+    watch_errors(mapper, errors)
+    stage.volume.SetMapper(mapper)
+    stage.volume.SetProperty(method_prop)
+    first = stage.render()
+    frame = stage.render()
+    pixels = stage.size * stage.size
+    row = {"first_frame_s": first, "median_frame_s": frame, "lost_rays": mapper.GetLastNumberOfLostRays(),
+           "step_limit_hits": mapper.GetLastNumberOfStepLimitHits(),
+           "truncated_pixels": mapper.GetLastNumberOfTruncatedPixels(),
+           "cell_segments": mapper.GetLastNumberOfCellSegments(),
+           "segments_per_pixel": mapper.GetLastNumberOfCellSegments() / pixels,
+           "view": "along y, tilt %g" % tilt, "rss_mib": rss_mib(), "errors": len(errors)}
+    mapper.ReleaseGraphicsResources(stage.window)
+    stage.volume.SetMapper(None)
+    camera.ParallelProjectionOff()
+    return row
+
+
 def measure_side_by_side(stage, grid, array, prop, n, frames):
     """regular-post and vtkGPUVolumeRayCastMapper on one resampled n^3 grid, at the same
     sample distance (half the smallest spacing) in the same window: each in its own
@@ -534,7 +587,7 @@ def table_timings(grid, array, prop):
 COLUMNS = ["series", "dataset", "cells", "grid", "method", "family", "size", "prep_s", "first_frame_s",
            "median_frame_s", "max_frame_s", "fps", "bytes_per_cell", "bytes_total", "rmse", "max_error", "psnr", "lost_rays",
            "cell_segments", "table_build_s", "sample_distance", "time_ratio", "rmse_vs_vtk_gpu", "max_vs_vtk_gpu",
-           "rmse_difference", "rss_mib", "errors"]
+           "rmse_difference", "view", "step_limit_hits", "truncated_pixels", "segments_per_pixel", "rss_mib", "errors"]
 
 
 def fmt(value, digits=3):
@@ -737,7 +790,8 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
     for series, title in (("accuracy", "Speed and accuracy"),
                           ("gpu-match", "One grid, one sample distance: regular-post and vtkGPUVolumeRayCastMapper"),
                           ("cli-match", "hexvolume-render's VTK-mapper methods against the rows above"),
-                          ("scaling-cells", "Scaling with cells"), ("scaling-image", "Scaling with image size")):
+                          ("scaling-cells", "Scaling with cells"), ("scaling-image", "Scaling with image size"),
+                          ("long-rays", "Long rays: the 10^6- and 2*10^6-cell meshes along their long direction")):
         subset = [r for r in rows if r["series"] == series]
         if not subset:
             continue
@@ -755,6 +809,11 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                     "over the row's; rmse_difference: its RMSE minus the row's (/255).", ""]
             cols = ["dataset", "method", "size", "first_frame_s", "median_frame_s", "time_ratio", "rmse",
                     "max_error", "rmse_difference", "errors"]
+        elif series == "long-rays":
+            out += ["Parallel projection along +y through the band 0.55 <= |x| <= 0.75 of the sector (chords "
+                    "of 140-280 cells), level and tilted by 10 degrees; counters and time of the second frame.", ""]
+            cols = ["dataset", "cells", "method", "size", "view", "first_frame_s", "median_frame_s", "lost_rays",
+                    "step_limit_hits", "truncated_pixels", "cell_segments", "segments_per_pixel", "errors"]
         elif series != "accuracy":
             cols = ["dataset", "cells", "method", "size", "first_frame_s", "median_frame_s", "cell_segments",
                     "bytes_total", "rss_mib", "errors"]
@@ -795,8 +854,8 @@ def main():
     parser.add_argument("--size", type=int, help="image size for the accuracy series (default 512; quick 256)")
     parser.add_argument("--methods", help="comma-separated subset of method names")
     parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
-    parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling",
-                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling (default: all)")
+    parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling,long-rays",
+                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays (default: all)")
     parser.add_argument("--match-dataset", default="bluntfin",
                         help="dataset of the gpu-match series (default bluntfin)")
     parser.add_argument("--cli-dataset", default="disk_out_ref",
@@ -806,14 +865,17 @@ def main():
     if args.smoke:
         names, size, frames = ["builtin"], 64, 2
         cell_series, image_series, regular_sizes, gpu_size = [6], [], [32], 32
+        long_ray_series = []
         keep = {"hex-quadrature-4", "hex-adaptive", "tet5", "regular-preint-32", "vtk-projected-tetrahedra"}
     elif args.quick:
         names, size, frames = ["builtin", "disk_out_ref"], 256, 4
         cell_series, image_series, regular_sizes, gpu_size = [6, 14, 29], [128, 256], [64, 128], 128
+        long_ray_series = [63]
         keep = None
     else:
         names, size, frames = ["builtin", "bluntfin", "disk_out_ref", "office"], 512, 8
         cell_series, image_series, regular_sizes, gpu_size = [6, 14, 29, 63], [128, 256, 512, 1024], [64, 128], 128
+        long_ray_series = [63, 80]
         keep = None
     size = args.size or size
     args.output = args.output or os.path.join(REPO, "bench", "smoke" if args.smoke else "quick" if args.quick else "")
@@ -829,13 +891,15 @@ def main():
     os.makedirs(args.output, exist_ok=True)
 
     series = set(args.series.split(","))
-    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling"}
+    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays"}
     if unknown:
         sys.exit("hexvolume_bench: unknown series: " + ", ".join(sorted(unknown)))
     if "accuracy" not in series:
         names = []
     if "scaling" not in series:
         cell_series, image_series = [], []
+    if "long-rays" not in series:
+        long_ray_series = []
     # The acceptance grid of the regular methods: 128^3, as vtkGPUVolumeRayCastMapper's rows.
     match_size = 128
     match_names = {"regular-post-%d" % match_size, "vtk-gpu-resampled-%d" % match_size}
@@ -902,6 +966,25 @@ def main():
                 rows.append(row)
                 print("  image %-22s %5d px  median %7.3f s" % (method, s, row["median_frame_s"]), flush=True)
 
+    long_ray_methods = [m for m in all_methods if m[0] in ("hex-quadrature-4", "hex-adaptive")
+                        and (keep is None or m[0] in keep)]
+    if long_ray_series and long_ray_methods:
+        stage.resize(LONG_RAYS_SIZE)
+    for r in long_ray_series:
+        grid = test_mesh((r, 4 * r, r))
+        prop = volume_property(test_mesh(), "Scalar")  # the scaling series' optical model
+        for method, family, make in long_ray_methods:
+            for tilt in LONG_RAYS_TILTS:
+                row = measure_long_rays(stage, grid, prop, make, tilt)
+                row.update({"series": "long-rays", "dataset": "builtin", "cells": grid.GetNumberOfCells(),
+                            "grid": "%dx%dx%d" % (r, 4 * r, r), "method": method, "family": family,
+                            "size": LONG_RAYS_SIZE})
+                rows.append(row)
+                print("  long rays %-16s %8d cells  %-16s lost %d  step limit %d  truncated %d  %.0f segments/pixel"
+                      "  %.2f s" % (method, row["cells"], row["view"], row["lost_rays"], row["step_limit_hits"],
+                                    row["truncated_pixels"], row["segments_per_pixel"], row["median_frame_s"]),
+                      flush=True)
+
     command = "scripts/bench " + " ".join(sys.argv[1:])
     header = ("Benchmark: `%s` at commit %s, %s, OpenGL renderer: %s, %d CPU cores, %.0f s."
               % (command.strip(), git_commit(), time.strftime("%Y-%m-%d"), stage.renderer_string(),
@@ -914,7 +997,8 @@ def main():
     for line in target_lines:
         print(line)
     print("wrote %s" % os.path.join(args.output, "results.md"))
-    failures = sum(r["errors"] for r in rows) + sum(r.get("lost_rays", 0) or 0 for r in rows)
+    failures = (sum(r["errors"] for r in rows) + sum(r.get("lost_rays", 0) or 0 for r in rows)
+                + sum(r.get("step_limit_hits", 0) or 0 for r in rows))
     if args.smoke:
         # The smoke test's bound: the hexahedral methods match the reference.
         for r in rows:
