@@ -328,6 +328,7 @@ std::string vtkHexVolumeRayCastPasses::CommonDefinitions()
   s += Define("HV_COUNTER_LOST_RAYS", LostRays);
   s += Define("HV_COUNTER_TRUNCATED_PIXELS", TruncatedPixels);
   s += Define("HV_COUNTER_STEP_LIMIT_HITS", StepLimitHits);
+  s += Define("HV_COUNTER_RESCUED_STEPS", RescuedSteps);
   s += Define("HV_COUNTER_CELL_SEGMENTS", CellSegments);
   s += Define("HV_COUNTER_SUSPENDED_RAYS", SuspendedRays);
   s += Define("HV_COUNTER_INTEGRATED_PIECES", IntegratedPieces);

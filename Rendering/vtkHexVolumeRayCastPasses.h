@@ -81,6 +81,7 @@ public:
     StepLimitHits,
     CellSegments,
     SuspendedRays, // rays the last dispatch of a resumable resolve left to the next
+    RescuedSteps,  // walk steps that found their exit only with the relaxed test
     // Counted only by a shader variant compiled with HV_PROFILE (SetProfile); zero
     // otherwise. Each invocation sums them locally and adds them once at its end.
     IntegratedPieces,      // pieces integrated (IntegratePiece calls)

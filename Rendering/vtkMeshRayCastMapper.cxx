@@ -284,6 +284,7 @@ void vtkMeshRayCastMapper::ReportCounters(double start)
   this->LastNumberOfLostRays = counters[Passes::LostRays];
   this->LastNumberOfTruncatedPixels = counters[Passes::TruncatedPixels];
   this->LastNumberOfStepLimitHits = counters[Passes::StepLimitHits];
+  this->LastNumberOfRescuedSteps = counters[Passes::RescuedSteps];
   this->LastNumberOfCellSegments = counters[Passes::CellSegments];
   this->LastNumberOfIntegratedPieces = counters[Passes::IntegratedPieces];
   this->LastNumberOfPatchTests = counters[Passes::PatchTests];

@@ -125,6 +125,9 @@ public:
   vtkGetMacro(LastNumberOfLostRays, vtkIdType);
   vtkGetMacro(LastNumberOfTruncatedPixels, vtkIdType);
   vtkGetMacro(LastNumberOfStepLimitHits, vtkIdType);
+  /// Walk steps that found no exit with the exact test and found it with the relaxed
+  /// one (patch slack 1e-2, no direction test): rays that would have been lost.
+  vtkGetMacro(LastNumberOfRescuedSteps, vtkIdType);
   vtkGetMacro(LastNumberOfCellSegments, vtkIdType);
   vtkGetMacro(LastRenderTime, double);
   ///@}
@@ -241,6 +244,7 @@ protected:
   vtkIdType LastNumberOfLostRays = 0;
   vtkIdType LastNumberOfTruncatedPixels = 0;
   vtkIdType LastNumberOfStepLimitHits = 0;
+  vtkIdType LastNumberOfRescuedSteps = 0;
   vtkIdType LastNumberOfCellSegments = 0;
   double LastRenderTime = 0.0;
   double LastBoundaryPassTime = 0.0;

@@ -69,7 +69,15 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
 // CrossingTolerance, and within 1% of the cell's own extent along the ray, so that in
 // tiny cells it cannot reach back to a face the ray crossed earlier. `strict` (a ray
 // stalled at an edge, see Traverse) counts only crossings beyond t0 + CrossingTolerance
-// and takes no fallback. Returns the face, or -1.
+// and takes no fallback. `kCrossingRescue`, tried when nothing else finds an exit
+// (a ray nearly tangent to a curved face, whose two close roots float cannot tell
+// apart), accepts patch hits up to kRescuePatchSlack outside the patch, in either
+// direction, without fallback: some exit, rather than a lost ray. Returns the face, or -1.
+const int kCrossingStrict = 0;
+const int kCrossingNormal = 1;
+const int kCrossingRescue = 2;
+const float kRescuePatchSlack = 1e-2;
+
 // The running choice of NextCrossing: the best crossing so far and the fallback.
 struct CrossingChoice
 {
@@ -82,10 +90,10 @@ struct CrossingChoice
 };
 
 void ConsiderHit(inout CrossingChoice choice, vec3 h, int f, Face face, float outward, float slack, int entryFace,
-  vec3 d, float t0, bool forward, float fallbackWindow)
+  vec3 d, float t0, bool forward, bool anyDirection, float fallbackWindow)
 {
   float facing = dot(d, BilinearPatchNormal(face.Q[0], face.Q[1], face.Q[2], face.Q[3], h.y, h.z)) * outward;
-  if (!(forward ? facing >= 0.0 : facing <= 0.0))
+  if (!anyDirection && !(forward ? facing >= 0.0 : facing <= 0.0))
   {
     return;
   }
@@ -109,42 +117,45 @@ void ConsiderHit(inout CrossingChoice choice, vec3 h, int f, Face face, float ou
 // One face of NextCrossing; called with a constant `f` for each face, so that the
 // face's corners are registers (see CellFace).
 void ConsiderFace(inout CrossingChoice choice, Cell c, int f, int entryFace, vec3 o, vec3 d, float t0,
-  bool forward, bool strict, float fallbackWindow)
+  bool forward, int mode, float fallbackWindow)
 {
   Face face = CellFace(c, f);
   vec3 hit0, hit1;
 #ifdef HV_PROFILE
   ++ProfilePatchTests;
 #endif
-  int n = IntersectFace(o, d, face, hit0, hit1);
+  bool rescue = mode == kCrossingRescue;
+  int n = IntersectRayBilinearPatch(
+    o, d, face.Q[0], face.Q[1], face.Q[2], face.Q[3], rescue ? kRescuePatchSlack : PatchSlack, hit0, hit1);
   float outward = (face.Reversed ? -1.0 : 1.0) * c.Orientation;
-  float slack = (f == entryFace || strict) ? -CrossingTolerance : CrossingTolerance;
+  float slack = (f == entryFace || mode == kCrossingStrict) ? -CrossingTolerance : CrossingTolerance;
   if (n > 0)
   {
-    ConsiderHit(choice, hit0, f, face, outward, slack, entryFace, d, t0, forward, fallbackWindow);
+    ConsiderHit(choice, hit0, f, face, outward, slack, entryFace, d, t0, forward, rescue, fallbackWindow);
   }
   if (n > 1)
   {
-    ConsiderHit(choice, hit1, f, face, outward, slack, entryFace, d, t0, forward, fallbackWindow);
+    ConsiderHit(choice, hit1, f, face, outward, slack, entryFace, d, t0, forward, rescue, fallbackWindow);
   }
 }
 
-int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, bool strict, out vec3 best,
+int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, int mode, out vec3 best,
   out vec3 bestParametric)
 {
   float extent = (length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1])) / max(length(d), 1e-30);
-  float fallbackWindow = strict ? -1.0 : min(1e3 * CrossingTolerance, max(1e-2 * extent, 16.0 * CrossingTolerance));
+  float fallbackWindow = mode != kCrossingNormal ? -1.0
+                                                 : min(1e3 * CrossingTolerance, max(1e-2 * extent, 16.0 * CrossingTolerance));
   CrossingChoice choice;
   choice.BestIndex = -1;
   choice.FallbackIndex = -1;
   choice.Fallback = vec3(forward ? -1e30 : 1e30, 0.0, 0.0);
   choice.Best = vec3(forward ? 1e30 : -1e30, 0.0, 0.0);
-  ConsiderFace(choice, c, 0, entryFace, o, d, t0, forward, strict, fallbackWindow);
-  ConsiderFace(choice, c, 1, entryFace, o, d, t0, forward, strict, fallbackWindow);
-  ConsiderFace(choice, c, 2, entryFace, o, d, t0, forward, strict, fallbackWindow);
-  ConsiderFace(choice, c, 3, entryFace, o, d, t0, forward, strict, fallbackWindow);
-  ConsiderFace(choice, c, 4, entryFace, o, d, t0, forward, strict, fallbackWindow);
-  ConsiderFace(choice, c, 5, entryFace, o, d, t0, forward, strict, fallbackWindow);
+  ConsiderFace(choice, c, 0, entryFace, o, d, t0, forward, mode, fallbackWindow);
+  ConsiderFace(choice, c, 1, entryFace, o, d, t0, forward, mode, fallbackWindow);
+  ConsiderFace(choice, c, 2, entryFace, o, d, t0, forward, mode, fallbackWindow);
+  ConsiderFace(choice, c, 3, entryFace, o, d, t0, forward, mode, fallbackWindow);
+  ConsiderFace(choice, c, 4, entryFace, o, d, t0, forward, mode, fallbackWindow);
+  ConsiderFace(choice, c, 5, entryFace, o, d, t0, forward, mode, fallbackWindow);
   best = choice.Best;
   bestParametric = choice.BestParametric;
   int bestIndex = choice.BestIndex;
@@ -311,15 +322,19 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     }
     p0 = FaceParametricAt(c.Code, r.EntryFace, uv);
   }
+  // Strict first for a stalled ray, then the normal test, then (not at a boundary
+  // entry, see below) the rescue; one copy of the test, run once in all but rare steps.
   vec3 exitHit, p1;
   int face = -1;
-  if (r.Stalled > 4)
+  int lastMode = r.Steps > 0u ? kCrossingRescue : kCrossingNormal;
+  int mode = r.Stalled > 4 ? kCrossingStrict : kCrossingNormal;
+  for (; face < 0 && mode <= lastMode; ++mode)
   {
-    face = NextCrossing(c, r.EntryFace, o, d, t0, true, true, exitHit, p1);
+    face = NextCrossing(c, r.EntryFace, o, d, t0, true, mode, exitHit, p1);
   }
-  if (face < 0)
+  if (face >= 0 && mode - 1 == kCrossingRescue)
   {
-    face = NextCrossing(c, r.EntryFace, o, d, t0, true, false, exitHit, p1);
+    atomicAdd(Counters[HV_COUNTER_RESCUED_STEPS], 1u);
   }
   if (face < 0)
   {
@@ -395,7 +410,7 @@ void LocateStep(inout Ray r, uint head, vec3 o, vec3 d)
   {
     Cell c = LoadCell(r.Cell);
     vec3 hit, hitParametric;
-    int previous = NextCrossing(c, r.EntryFace, o, d, r.T0, false, false, hit, hitParametric);
+    int previous = NextCrossing(c, r.EntryFace, o, d, r.T0, false, kCrossingNormal, hit, hitParametric);
     failed = previous < 0;
     if (!failed && hit.x <= 0.0)
     {

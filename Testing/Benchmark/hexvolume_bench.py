@@ -513,18 +513,19 @@ def measure_profile(stage, grid, array, prop, make, frames):
     row["errors"] = len(errors)
     mapper.ReleaseGraphicsResources(stage.window)
     stage.volume.SetMapper(None)
+    return row
 
 
 # The long-rays series: the band of chords the view shows (centre x, half width) and
 # the tilts of the view, as in TestHexahedralRayCastMapperLongRays.
-LONG_RAYS_BAND = (-0.65, 0.1)
+LONG_RAYS_BAND = (-0.6, 0.15)
 LONG_RAYS_TILTS = (0.0, 10.0)
 LONG_RAYS_SIZE = 256
 
 
 def look_along_chords(camera, height, tilt):
     """Parallel projection along +y, tilted up by `tilt` degrees, centred on the band at
-    half height: chords through the half x < 0 of the sector, 140-280 cells long."""
+    half height: chords through the half x < 0 of the sector, some grazing its inner wall."""
     center, half_width = LONG_RAYS_BAND
     t = math.radians(tilt)
     camera.ParallelProjectionOn()
@@ -551,6 +552,7 @@ def measure_long_rays(stage, grid, prop, make, tilt):
     pixels = stage.size * stage.size
     row = {"first_frame_s": first, "median_frame_s": frame, "lost_rays": mapper.GetLastNumberOfLostRays(),
            "step_limit_hits": mapper.GetLastNumberOfStepLimitHits(),
+           "rescued_steps": mapper.GetLastNumberOfRescuedSteps(),
            "truncated_pixels": mapper.GetLastNumberOfTruncatedPixels(),
            "cell_segments": mapper.GetLastNumberOfCellSegments(),
            "segments_per_pixel": mapper.GetLastNumberOfCellSegments() / pixels,
@@ -667,7 +669,7 @@ COLUMNS = ["series", "dataset", "cells", "grid", "method", "family", "size", "pr
            "cell_segments", "table_build_s", "sample_distance", "time_ratio", "rmse_vs_vtk_gpu", "max_vs_vtk_gpu",
            "rmse_difference", "rss_mib", "errors",
            # long-rays series
-           "view", "step_limit_hits", "truncated_pixels",
+           "view", "step_limit_hits", "rescued_steps", "truncated_pixels",
            # profile series
            "passes_s", "boundary_s", "resolve_s", "composite_s", "dispatches", "crossings", "covered_pixels",
            "covered_source", "pieces", "patch_tests", "tf_reads", "psi_reads", "segments_per_pixel",
@@ -912,10 +914,11 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                     "resolve_us_per_pixel", "resolve_ns_per_segment", "pieces_per_segment", "patch_tests_per_segment",
                     "tf_reads_per_segment", "psi_reads_per_segment", "errors"]
         elif series == "long-rays":
-            out += ["Parallel projection along +y through the band 0.55 <= |x| <= 0.75 of the sector (chords "
-                    "of 140-280 cells), level and tilted by 10 degrees; counters and time of the second frame.", ""]
+            out += ["Parallel projection along +y through the band 0.45 <= |x| <= 0.75 of the sector (chords "
+                    "of 140-280 cells, some grazing the inner wall), level and tilted by 10 degrees; counters and "
+                    "time of the second frame.", ""]
             cols = ["dataset", "cells", "method", "size", "view", "first_frame_s", "median_frame_s", "lost_rays",
-                    "step_limit_hits", "truncated_pixels", "cell_segments", "segments_per_pixel", "errors"]
+                    "step_limit_hits", "rescued_steps", "truncated_pixels", "cell_segments", "segments_per_pixel", "errors"]
         elif series != "accuracy":
             cols = ["dataset", "cells", "method", "size", "first_frame_s", "median_frame_s", "cell_segments",
                     "bytes_total", "rss_mib", "errors"]

@@ -97,9 +97,6 @@ foreach (variant IN ITEMS
       -V "${HEXVOLUME_BASELINE_DIR}/${name}.png")
   set_tests_properties("HexVolume::${name}" PROPERTIES LABELS "HexVolume;cxx;window" TIMEOUT 600)
 endforeach ()
-# 1 of 65536 rays is counted lost at 80x320x80 (the walk, both methods; see the test's
-# header): listed by ctest as not run until that is fixed.
-set_tests_properties("HexVolume::TestHexahedralRayCastMapperLongRays80" PROPERTIES DISABLED TRUE)
 
 foreach (test_file IN LISTS hexvolume_cxx_tests)
   get_filename_component(test_name "${test_file}" NAME_WE)

@@ -2,24 +2,26 @@
 // 2.05·10^6; argument "63" or "80", default 63), 256x256, seen along its long
 // (angular) direction, with both integration methods. The long direction of the
 // sector is an arc, so the longest straight rays along it are chords near the inner
-// wall: in parallel projection the view shows the band 0.55 <= |x| <= 0.75 from
+// wall: in parallel projection the view shows the band 0.45 <= |x| <= 0.75 from
 // beyond the end of the sector's half x < 0 (looking along +y, tilted up by 10
-// degrees so that the rays also cross the layers in z), where every ray crosses both
-// walls' radial layers and 80-120 degrees of the arc: 229 cell segments per pixel on
-// average at 63x252x63, 291 at 80x320x80, so that most rays take more than the 256
-// steps one invocation of the resumable resolve takes (vtkHexVolumeRayCastPasses::
-// kStepsPerDispatch) and are resumed. Before the resolve was resumable, llvmpipe's
-// loop limiter (65535 iterations per invocation) cut such rays off.
+// degrees so that the rays also cross the layers in z), where the rays cross both
+// walls' radial layers and 80-120 degrees of the arc, and some graze the inner wall:
+// 237 cell segments per pixel on average at 63x252x63, so that most rays take more
+// than the steps one invocation of the resumable resolve takes
+// (vtkHexVolumeRayCastPasses::kStepsPerDispatch, 64) and are resumed. Before the
+// resolve was resumable, llvmpipe's loop limiter (65535 iterations per invocation,
+// all loops together) cut such rays off.
 // Checked per frame: no lost ray, no ray at the step limit, no truncated pixel; the
 // cell segments per pixel at least 0.9 of the radial and angular layers the chords
 // cross (so the test fails if the view does not go along the arc: seen from above, a
 // ray crosses about 63 cells); every pixel lit (a NaN or a ray cut off at its start
 // reads back black); and the two methods' images within 1/255 RMSE of each other.
 //
-// Measured with the resumable resolve (llvmpipe, both methods alike): 63x252x63 passes;
-// at 80x320x80 1 ray of 65536 is counted lost in this view (2 tilted by 3 degrees, 1
-// level), so its ctest entry is registered DISABLED until that is fixed; rays that
-// graze the inner wall (|x| near 0.5, outside this band) lose 1-3 at 63x252x63.
+// Measured (llvmpipe): 0 lost at both resolutions with both methods. Before the walk's
+// rescue test (NextCrossing, kCrossingRescue: a ray nearly tangent to a curved face),
+// 1-3 rays per frame were lost in this view at 80x320x80 and where rays graze the
+// inner wall at 63x252x63; the rescue now finds their exit (1 rescued step per frame
+// at 63x252x63, printed as "rescued steps").
 #include "HexVolumeMapperTestUtilities.h"
 
 #include "vtkTimerLog.h"
@@ -33,8 +35,8 @@ namespace
 {
 constexpr int kSize = 256;
 // The band seen, in world units: centre and half width (the parallel scale).
-constexpr double kBandCenter = -0.65;
-constexpr double kBandHalfWidth = 0.1;
+constexpr double kBandCenter = -0.6;
+constexpr double kBandHalfWidth = 0.15;
 
 vtkSmartPointer<vtkUnstructuredGrid> RefinedMesh(vtkHexahedralTestMeshSource* source, int n)
 {
@@ -102,7 +104,8 @@ int CheckFrame(hvtest::MapperScene& scene, const std::string& name, double minim
   const vtkIdType lit = hvtest::LitPixels(image);
   const double perPixel = double(m->GetLastNumberOfCellSegments()) / pixels;
   std::cout << name << ": " << timer->GetElapsedTime() << " s, lost rays " << m->GetLastNumberOfLostRays()
-            << ", step-limit hits " << m->GetLastNumberOfStepLimitHits() << ", truncated pixels "
+            << ", step-limit hits " << m->GetLastNumberOfStepLimitHits() << ", rescued steps "
+            << m->GetLastNumberOfRescuedSteps() << ", truncated pixels "
             << m->GetLastNumberOfTruncatedPixels() << ", cell segments " << m->GetLastNumberOfCellSegments()
             << " (" << perPixel << " per pixel, bound " << minimumSegmentsPerPixel << "), lit pixels " << lit
             << "\n";
