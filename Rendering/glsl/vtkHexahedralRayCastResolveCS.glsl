@@ -527,19 +527,28 @@ void main()
   PixelRay(fragCoord, o, d);
   float worldLength = length(ModelToWorldLinear * d);
   float tMax = DepthLimit(fragCoord, o, d);
-  for (int step = 0; step < StepsPerDispatch && r.Phase != kPhaseDone; ++step)
+  int steps = 0;
+  while (steps < StepsPerDispatch && r.Phase != kPhaseDone)
   {
     if (r.Phase == kPhaseWalk)
     {
-      WalkStep(r, o, d, worldLength, tMax);
+      // The walk's own loop, so that the rays of a vector walk side by side for as long
+      // as they walk (a ray done with its walk waits for the others, rather than every
+      // step running the seek and locate code for whichever lane needs it).
+      for (; steps < StepsPerDispatch && r.Phase == kPhaseWalk; ++steps)
+      {
+        WalkStep(r, o, d, worldLength, tMax);
+      }
     }
     else if (r.Phase == kPhaseSeek)
     {
       SeekStep(r, head, o, d, tMax);
+      ++steps;
     }
     else
     {
       LocateStep(r, head, o, d);
+      ++steps;
     }
   }
   if (CellSegments > 0u)
