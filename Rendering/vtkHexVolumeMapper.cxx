@@ -334,6 +334,10 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       m->SetIntegrationMethod(method->Setting);
       m->SetQuadratureOrder(this->QuadratureOrder);
       m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
+      m->SetImageSampleDistance(this->ImageSampleDistance);
+      m->SetMinimumImageSampleDistance(this->MinimumImageSampleDistance);
+      m->SetMaximumImageSampleDistance(this->MaximumImageSampleDistance);
+      m->SetAutoAdjustSampleDistances(this->AutoAdjustSampleDistances);
       m->SetMaximumBufferSize(this->MaximumBufferSize);
       m->SetScalarComponent(this->ScalarComponent);
       break;
@@ -347,6 +351,10 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       vtkTetrahedralRayCastMapper* m = impl.Tetrahedral;
       m->SetInputData(impl.Split->GetOutput());
       m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
+      m->SetImageSampleDistance(this->ImageSampleDistance);
+      m->SetMinimumImageSampleDistance(this->MinimumImageSampleDistance);
+      m->SetMaximumImageSampleDistance(this->MaximumImageSampleDistance);
+      m->SetAutoAdjustSampleDistances(this->AutoAdjustSampleDistances);
       m->SetMaximumBufferSize(this->MaximumBufferSize);
       m->SetScalarComponent(this->ScalarComponent);
       break;
@@ -418,4 +426,14 @@ void vtkHexVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
   os << indent << "MaximumBufferSize: " << this->MaximumBufferSize << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+}
+
+int vtkHexVolumeMapper::GetLastImageSampleDistance()
+{
+  auto* mesh = vtkMeshRayCastMapper::SafeDownCast(this->GetActiveMapper());
+  return mesh ? mesh->GetLastImageSampleDistance() : 1;
 }

@@ -117,6 +117,26 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Image sample distance and its auto-adjustment to the allotted render time
+   * (vtkMeshRayCastMapper's; defaults 1, 1, 10, on), forwarded to the hexahedral and
+   * tetrahedral methods' mappers (the tetrahedral one ignores the distance: one ray per
+   * pixel); the regular methods ignore them. GetLastImageSampleDistance(): the active
+   * method's last frame's distance (1 for the methods that ignore it).
+   */
+  vtkSetClampMacro(ImageSampleDistance, int, 1, 32);
+  vtkGetMacro(ImageSampleDistance, int);
+  vtkSetClampMacro(MinimumImageSampleDistance, int, 1, 32);
+  vtkGetMacro(MinimumImageSampleDistance, int);
+  vtkSetClampMacro(MaximumImageSampleDistance, int, 1, 32);
+  vtkGetMacro(MaximumImageSampleDistance, int);
+  vtkSetMacro(AutoAdjustSampleDistances, bool);
+  vtkGetMacro(AutoAdjustSampleDistances, bool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, bool);
+  int GetLastImageSampleDistance();
+  ///@}
+
+  ///@{
   /// The mappers behind the methods (their counters say what was uploaded and when).
   vtkHexahedralRayCastMapper* GetHexahedralMapper();
   vtkTetrahedralRayCastMapper* GetTetrahedralMapper();
@@ -159,6 +179,10 @@ protected:
   double EarlyRayTerminationOpacity = 0.999;
   vtkIdType MaximumBufferSize = 0;
   int ScalarComponent = -1;
+  int ImageSampleDistance = 1;
+  int MinimumImageSampleDistance = 1;
+  int MaximumImageSampleDistance = 10;
+  bool AutoAdjustSampleDistances = true;
   double LastRenderTime = 0.0;
   int LastRenderedMethod = -1;
 

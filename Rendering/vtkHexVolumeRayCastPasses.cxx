@@ -710,6 +710,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
       return false;
     }
     composite->SetUniform4f("Viewport", viewport);
+    composite->SetUniformi("SampleSpacing", this->SampleSpacing);
     glBindImageTexture(1, this->ResultTexture, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32F);
     glBindVertexArray(this->VertexArray);
     this->BeginPass(CompositePass);
@@ -815,6 +816,11 @@ void vtkHexVolumeRayCastPasses::ReadCounters()
 bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, int width, int height,
   const std::function<void(vtkShaderProgram*)>& prepare, std::string& error)
 {
+  // The rays are those of the coarse grid of samples (one per pixel at spacing 1);
+  // the state buffers, sized for full resolution, hold them all the same.
+  const int spacing = this->SampleSpacing;
+  width = (width + spacing - 1) / spacing;
+  height = (height + spacing - 1) / spacing;
   const long long rowBytes = static_cast<long long>(kRayStateBytes) * width;
   long long rows = height;
   if (this->MaxStorageBlockSize > 0)
@@ -845,6 +851,7 @@ bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, int wi
   resolve->Use();
   prepare(resolve);
   resolve->SetUniformi("StepsPerDispatch", kStepsPerDispatch);
+  resolve->SetUniformi("SampleSpacing", spacing);
   this->BindBuffers();
   glBindImageTexture(1, this->ResultTexture, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   const GLuint zero = 0;

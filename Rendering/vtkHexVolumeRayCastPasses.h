@@ -33,6 +33,7 @@
 #include "vtkSmartPointer.h" // For the depth objects
 #include "vtkWeakPointer.h"  // For the context
 
+#include <algorithm>  // For std::max
 #include <array>      // For the counters
 #include <cstddef>    // For size_t
 #include <functional> // For the uniform callback
@@ -224,6 +225,16 @@ public:
   bool Render(vtkRenderer* ren, const Shaders& shaders, const std::string& definitions, unsigned int boundaryMode,
     long long boundaryVertices, bool useDepth, const std::function<void(vtkShaderProgram*)>& setUniforms,
     std::string& error);
+  /**
+   * Image sample distance of the resumable resolve (default 1): rays are cast every
+   * `spacing` pixels in x and y (through the pixel s * k + s / 2 of sample k, whose
+   * crossing list is that ray's) into a corner of the result image, and the composite
+   * pass interpolates them bilinearly to the viewport. Nothing is reallocated when it
+   * changes (the full-resolution buffers hold the coarse grid). At 1 the resolve is the
+   * per-pixel one. A fragment resolve ignores it (one ray per pixel).
+   */
+  void SetSampleSpacing(int spacing) { this->SampleSpacing = std::max(1, spacing); }
+  int GetSampleSpacing() const { return this->SampleSpacing; }
   /// Programs linked so far (one per shader variant seen since the context was set).
   int GetNumberOfPrograms() const { return static_cast<int>(this->Programs.size()); }
   /// Dispatches of the resumable resolve in the last Render() (0 without one), and
@@ -294,6 +305,7 @@ private:
   unsigned int ResultTexture = 0; // resumable resolve: the finished rays, rgba32f
   int ResultSize[2] = { 0, 0 };
   vtkShaderProgram* Composite = nullptr; // owned by the window's shader cache
+  int SampleSpacing = 1;
   int Dispatches = 0;
   int Bands = 0;
   unsigned int VertexArray = 0;

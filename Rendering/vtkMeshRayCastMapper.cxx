@@ -16,6 +16,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+#include <cmath>
 
 using Passes = vtkHexVolumeRayCastPasses;
 
@@ -50,6 +51,10 @@ public:
   bool ScalarsValid = false;
   bool PsiUploaded = false;
   bool TablesValid = false;
+  // Estimated seconds of a frame at image sample distance 1, from the last measured
+  // frame (its passes' time times its distance squared: the resolve, which dominates,
+  // scales with the number of rays); 0 until one is measured.
+  double FullResolutionCost = 0.0;
 
   // Everything goes up again (a new context, or the old one released).
   void Invalidate()
@@ -299,6 +304,33 @@ void vtkMeshRayCastMapper::ReportCounters(double start)
   this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
 }
 
+// The distance of this frame. With auto-adjustment, the smallest whole distance s
+// whose estimated cost (full-resolution cost / s^2) fits the volume's allotted time,
+// as VTK's mappers scale theirs by the square root of measured over allotted time;
+// a still frame's allotment (VTK's still update rate gives thousands of seconds)
+// exceeds the cost, and gets the minimum.
+int vtkMeshRayCastMapper::ChooseImageSampleDistance(vtkVolume* vol) const
+{
+  if (this->Base->Shaders.ResolveCS.empty())
+  {
+    return 1; // a fragment resolve: one ray per pixel
+  }
+  if (!this->AutoAdjustSampleDistances)
+  {
+    return this->ImageSampleDistance;
+  }
+  const int lo = this->MinimumImageSampleDistance;
+  const int hi = std::max(lo, this->MaximumImageSampleDistance);
+  const double allotted = vol->GetAllocatedRenderTime();
+  const double cost = this->Base->FullResolutionCost;
+  if (allotted <= 0.0 || cost <= allotted)
+  {
+    return lo;
+  }
+  const double s = std::ceil(std::sqrt(cost / allotted));
+  return static_cast<int>(std::min<double>(std::max<double>(s, lo), hi));
+}
+
 void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double start = vtkTimerLog::GetUniversalTime();
@@ -335,11 +367,22 @@ void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // ordinary one compiles no counting code.
   b.GL.SetProfile(this->Profile);
   const std::string profile = this->Profile ? Passes::Define("HV_PROFILE", 1) : std::string();
+  const int spacing = this->ChooseImageSampleDistance(vol);
+  b.GL.SetSampleSpacing(spacing);
+  this->LastImageSampleDistance = spacing;
+  const int programs = b.GL.GetNumberOfPrograms();
+  const double passesStart = vtkTimerLog::GetUniversalTime();
   if (!b.GL.Render(ren, b.Shaders, common + this->GetShaderDefinitions() + profile,
         this->GetBoundaryMode(), this->GetNumberOfBoundaryVertices(), this->UseDepthBuffer, setUniforms, error))
   {
     vtkErrorMacro(<< error);
     return;
+  }
+  // The passes' time (the counters read back at their end wait for the GPU), not
+  // the uploads'; a frame that compiled a shader variant is no measure of a frame.
+  if (b.GL.GetNumberOfPrograms() == programs)
+  {
+    b.FullResolutionCost = (vtkTimerLog::GetUniversalTime() - passesStart) * spacing * spacing;
   }
   this->ReportCounters(start);
 }
@@ -352,6 +395,11 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseDepthBuffer: " << this->UseDepthBuffer << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "Profile: " << this->Profile << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "LastImageSampleDistance: " << this->LastImageSampleDistance << "\n";
   os << indent << "NumberOfCells: " << this->NumberOfCells << "\n";
   os << indent << "UploadedBytes: " << this->UploadedBytes << " (" << this->GetUploadedBytesPerCell()
      << " per cell)\n";

@@ -88,6 +88,48 @@ public:
   vtkGetMacro(ScalarComponent, int);
   ///@}
 
+  ///@{
+  /**
+   * Image sample distance, as vtkGPUVolumeRayCastMapper's and
+   * vtkUnstructuredGridVolumeRayCastMapper's (whole pixels here): rays are cast every
+   * ImageSampleDistance pixels in x and y and the image is reconstructed to full size
+   * by bilinear interpolation, which makes a frame cost about 1 / distance^2 of the
+   * resolve. Default 1 (a ray per pixel). Used when AutoAdjustSampleDistances is off.
+   * The hexahedral mapper's resumable resolve has it; the tetrahedral mapper's
+   * fragment resolve ignores it (always one ray per pixel, LastImageSampleDistance 1).
+   */
+  vtkSetClampMacro(ImageSampleDistance, int, 1, 32);
+  vtkGetMacro(ImageSampleDistance, int);
+  ///@}
+
+  ///@{
+  /// Range of the distance chosen by AutoAdjustSampleDistances (defaults 1 and 10,
+  /// VTK's): a still frame gets MinimumImageSampleDistance.
+  vtkSetClampMacro(MinimumImageSampleDistance, int, 1, 32);
+  vtkGetMacro(MinimumImageSampleDistance, int);
+  vtkSetClampMacro(MaximumImageSampleDistance, int, 1, 32);
+  vtkGetMacro(MaximumImageSampleDistance, int);
+  ///@}
+
+  ///@{
+  /**
+   * Choose the image sample distance per frame from the time the renderer allots the
+   * volume (vtkVolume::GetAllocatedRenderTime(), from the window's desired update
+   * rate) and the measured cost of the last frames (default on, as VTK's mappers):
+   * the distance whose estimated cost fits the allotted time, within
+   * [MinimumImageSampleDistance, MaximumImageSampleDistance]. A still frame (the
+   * allotted time exceeds the estimated full-resolution cost, as with VTK's still
+   * update rate) is rendered at MinimumImageSampleDistance; at 1 it is exactly the
+   * image of a frame with this off and ImageSampleDistance 1.
+   */
+  vtkSetMacro(AutoAdjustSampleDistances, bool);
+  vtkGetMacro(AutoAdjustSampleDistances, bool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, bool);
+  ///@}
+
+  /// The image sample distance the last frame was rendered at.
+  vtkGetMacro(LastImageSampleDistance, int);
+
   /**
    * Whether this mapper can render in `window` (an OpenGL window with OpenGL 4.3);
    * the property is not restricted. Returns 1 or 0, as vtkGPUVolumeRayCastMapper's;
@@ -233,6 +275,11 @@ protected:
   bool UseDepthBuffer = true;
   bool Profile = false;
   int ScalarComponent = -1;
+  int ImageSampleDistance = 1;
+  int MinimumImageSampleDistance = 1;
+  int MaximumImageSampleDistance = 10;
+  bool AutoAdjustSampleDistances = true;
+  int LastImageSampleDistance = 1;
 
   int GeometryUploadCount = 0;
   int ScalarUploadCount = 0;
@@ -264,6 +311,7 @@ private:
 
   bool PrepareFrame(vtkRenderer* ren, vtkVolume* vol);
   void ReportCounters(double start);
+  int ChooseImageSampleDistance(vtkVolume* vol) const;
 
   class Internals;
   std::unique_ptr<Internals> Base;

@@ -149,6 +149,20 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
           throw InputError("--order must be in 1..16");
         }
       } },
+    { "--image-sample-distance", nullptr, "S",
+      "cast rays every S pixels, 1..32, and interpolate (mesh methods);\n"
+      "default: chosen from the update rate (1 for still frames)",
+      [&o](Value a, Value v) {
+        o.ImageSampleDistance = ParseInteger(a, v);
+        if (o.ImageSampleDistance < 1 || o.ImageSampleDistance > 32)
+        {
+          throw InputError("--image-sample-distance must be in 1..32");
+        }
+      } },
+    { "--update-rate", nullptr, "R",
+      "desired update rate of the timed frames, frames per second, as an\n"
+      "interactor sets it while the camera moves (default: VTK's still rate)",
+      [&o](Value a, Value v) { o.UpdateRate = ParsePositive(a, v); } },
     { "--resolution", nullptr, "NxMxK",
       "cells of the built-in mesh along x, y, z (default 6x24x6; the\n"
       "benchmark's 10^6-cell mesh is 63x252x63); not with FILE",

@@ -33,6 +33,8 @@ struct Options
   bool CompareReference = false;
   bool Json = false;
   bool Profile = false; // time the passes and count the work (mesh methods)
+  int ImageSampleDistance = 0; // 0: auto-adjusted to the update rate; else fixed (auto off)
+  double UpdateRate = 0.0;      // desired update rate of the timed frames; 0: VTK's still rate
 };
 
 /// What the command line asks for.

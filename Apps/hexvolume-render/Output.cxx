@@ -97,7 +97,8 @@ void hexvolume::PrintReport(
        << ", \"width\": " << o.Width << ", \"height\": " << o.Height
        << ", \"first_frame_s\": " << result.FirstFrame << ", \"time_per_frame_s\": " << result.TimePerFrame
        << ", \"frames\": " << result.Frames << ", \"camera_path\": " << (o.CameraPath ? "true" : "false")
-       << ", \"lost_rays\": " << result.LostRays << ", \"bytes_per_cell\": " << result.BytesPerCell;
+       << ", \"lost_rays\": " << result.LostRays << ", \"bytes_per_cell\": " << result.BytesPerCell
+       << ", \"image_sample_distance\": " << result.ImageSampleDistance << ", \"update_rate\": " << o.UpdateRate;
     if (result.Compared)
     {
       os << ", \"rmse\": " << result.RMSE << ", \"max_error\": " << result.MaximumError;

@@ -62,6 +62,8 @@ vtkSmartPointer<vtkHexVolumeMapper> MakeHexVolumeMapper(const Scene& scene, cons
   mapper->SetQuadratureOrder(o.Order);
   mapper->SetSampleDimensions(o.Resample);
   mapper->SetSampleDistance(o.Step);
+  mapper->SetAutoAdjustSampleDistances(o.ImageSampleDistance == 0);
+  mapper->SetImageSampleDistance(std::max(1, o.ImageSampleDistance));
   if (scene.Association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
   {
     mapper->SetScalarModeToUseCellFieldData();
@@ -215,6 +217,15 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
   result.Renderer = RendererString(window);
   std::vector<double> times;
   ProfileFrames profile;
+  if (o.UpdateRate > 0.0)
+  {
+    // What an interactor does while the camera moves: the first frame (compiles,
+    // uploads) was a still one, the timed ones are allotted 1 / rate seconds. One more
+    // still frame first, untimed: the mapper's cost estimate skips a frame that
+    // compiled, and the first interactive frame needs one.
+    window->Render();
+    window->SetDesiredUpdateRate(o.UpdateRate);
+  }
   for (int i = 0; i < o.Frames; ++i)
   {
     if (o.CameraPath)
@@ -239,6 +250,7 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
   {
     result.LostRays = ours->GetLastNumberOfLostRays();
     result.BytesPerCell = ours->GetUploadedBytesPerCell();
+    result.ImageSampleDistance = ours->GetLastImageSampleDistance();
   }
   if (o.CompareReference)
   {

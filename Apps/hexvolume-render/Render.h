@@ -48,6 +48,7 @@ struct RenderResult
   double RMSE = 0.0;           // 8-bit RGB, in 1/255
   double MaximumError = 0.0;
   ProfileResult Profile;       // --profile
+  int ImageSampleDistance = 1; // of the last timed frame (mesh methods; 1 otherwise)
 };
 
 /**

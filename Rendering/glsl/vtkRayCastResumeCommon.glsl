@@ -3,6 +3,12 @@
 // rows; the first dispatch of a band has one invocation per pixel of the band
 // (8x8 tiles, so neighbouring rays run side by side), each later dispatch one per ray
 // that the previous one suspended. A ray's index is its pixel's within the band.
+// At an image sample distance s > 1 (SampleSpacing) the rays are those of a coarse
+// grid of ceil(width / s) x ceil(height / s) samples and the band's rows are coarse
+// rows: sample k is cast through the viewport pixel s * k + s / 2 (clamped to the
+// viewport), whose boundary-crossing list is exactly that ray's, and its result is
+// stored at k in Result, for the composite pass to reconstruct. At s = 1 a sample is
+// a pixel and every index below is the full-resolution one.
 layout(local_size_x = 16, local_size_y = 16) in;
 
 // What a suspended ray carries to the next dispatch (the mapper's layout).
@@ -16,12 +22,13 @@ layout(rgba32f, binding = 1) writeonly uniform image2D Result;
 uniform int Resuming;         // 0: the band's first dispatch
 uniform int ActiveRays;       // rays listed in ActiveRaysIn
 uniform int StepsPerDispatch; // the most steps one invocation takes
-uniform ivec2 Band;           // first row of the band in the viewport, number of rows
+uniform ivec2 Band;           // first (coarse) row of the band, number of (coarse) rows
+uniform int SampleSpacing;    // viewport pixels between samples (the image sample distance)
 
 // This invocation's ray and pixel (viewport pixel); false if it has none.
 bool ResumedRay(out uint ray, out ivec2 pixel)
 {
-  int width = int(Viewport.z);
+  int width = (int(Viewport.z) + SampleSpacing - 1) / SampleSpacing; // samples per row
   if (Resuming == 0)
   {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -40,13 +47,16 @@ bool ResumedRay(out uint ray, out ivec2 pixel)
     }
     ray = ActiveRaysIn[index];
   }
-  pixel = ivec2(int(ray) % width, int(ray) / width + Band.x);
+  ivec2 coarse = ivec2(int(ray) % width, int(ray) / width + Band.x);
+  pixel = min(coarse * SampleSpacing + SampleSpacing / 2, ivec2(Viewport.zw) - 1);
   return true;
 }
 
+// Stored at the ray's sample (pixel / SampleSpacing is the sample, also for a pixel
+// clamped to the viewport's last row or column).
 void FinishRay(ivec2 pixel, vec4 premultiplied)
 {
-  imageStore(Result, pixel, premultiplied);
+  imageStore(Result, pixel / SampleSpacing, premultiplied);
 }
 
 // The ray's state is stored by the mapper's shader; this lists it for the next dispatch.

@@ -19,6 +19,7 @@ set(hexvolume_cxx_tests
   TestHexahedralRayCastMapperFarFromOrigin.cxx
   TestHexahedralRayCastMapperGrazingRays.cxx
   TestHexahedralRayCastMapperImage.cxx
+  TestHexahedralRayCastMapperImageSampleDistance.cxx
   TestHexahedralRayCastMapperLongRays.cxx
   TestHexahedralRayCastMapperMixedCells.cxx
   TestHexahedralRayCastMapperNonFiniteScalars.cxx
@@ -58,7 +59,7 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperNonFiniteScalars TestHexVolumeMapperLeftHandedTwins TestHexVolumeMapperScalarRange
   TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput TestGraphicsResources
   TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces TestHexahedralRayCastMapperEmptySpace
-  TestMeshRayCastMapperProfile TestHexahedralRayCastMapperLongRays)
+  TestMeshRayCastMapperProfile TestHexahedralRayCastMapperLongRays TestHexahedralRayCastMapperImageSampleDistance)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
