@@ -523,6 +523,49 @@ LONG_RAYS_TILTS = (0.0, 10.0)
 LONG_RAYS_SIZE = 256
 
 
+# The desired update rate of the interactive series: vtkRenderWindowInteractor's
+# default while the camera moves (frames per second).
+INTERACTIVE_RATE = 15.0
+
+
+def measure_interactive(stage, grid, array, prop, make, frames):
+    """One view, still frames (VTK's still update rate) and interactive ones (the
+    window's desired update rate INTERACTIVE_RATE, the mapper auto-adjusting its image
+    sample distance): the median time of each, their ratio, the distance chosen, and
+    the interactive image's RMSE against the still one."""
+    camera = stage.renderer.GetActiveCamera()
+    aim_camera(camera, grid.GetBounds())
+    errors = []
+    mapper, method_prop, _, _ = make(grid, array, prop)
+    watch_errors(mapper, errors)
+    stage.volume.SetMapper(mapper)
+    stage.volume.SetProperty(method_prop)
+    still_rate = stage.window.GetDesiredUpdateRate()
+    stage.render()  # compiles and uploads
+
+    def frames_at(rate):
+        stage.window.SetDesiredUpdateRate(rate)
+        stage.render()  # the mapper's cost estimate at this rate settles
+        times = []
+        for _ in range(frames):
+            camera.Modified()
+            times.append(stage.render())
+        return statistics.median(times), stage.grab(), mapper.GetLastImageSampleDistance()
+
+    still_s, still_image, still_distance = frames_at(still_rate)
+    interactive_s, interactive_image, distance = frames_at(INTERACTIVE_RATE)
+    stage.window.SetDesiredUpdateRate(still_rate)
+    rmse, max_error, _ = errors_8bit(interactive_image, still_image)
+    row = {"still_frame_s": still_s, "interactive_frame_s": interactive_s,
+           "time_ratio": still_s / interactive_s if interactive_s > 0 else None,
+           "update_rate": INTERACTIVE_RATE, "image_sample_distance": distance,
+           "still_image_sample_distance": still_distance, "rmse": rmse, "max_error": max_error,
+           "median_frame_s": interactive_s, "errors": len(errors)}
+    mapper.ReleaseGraphicsResources(stage.window)
+    stage.volume.SetMapper(None)
+    return row
+
+
 def look_along_chords(camera, height, tilt):
     """Parallel projection along +y, tilted up by `tilt` degrees, centred on the band at
     half height: chords through the half x < 0 of the sector, some grazing its inner wall."""
@@ -674,7 +717,10 @@ COLUMNS = ["series", "dataset", "cells", "grid", "method", "family", "size", "pr
            "passes_s", "boundary_s", "resolve_s", "composite_s", "dispatches", "crossings", "covered_pixels",
            "covered_source", "pieces", "patch_tests", "tf_reads", "psi_reads", "segments_per_pixel",
            "resolve_us_per_pixel", "resolve_ns_per_segment", "pieces_per_segment", "patch_tests_per_segment",
-           "tf_reads_per_segment", "psi_reads_per_segment"]
+           "tf_reads_per_segment", "psi_reads_per_segment",
+           # interactive series
+           "still_frame_s", "interactive_frame_s", "update_rate", "image_sample_distance",
+           "still_image_sample_distance"]
 
 
 def fmt(value, digits=3):
@@ -960,8 +1006,8 @@ def main():
     parser.add_argument("--methods", help="comma-separated subset of method names")
     parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
     parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling,long-rays",
-                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays,profile "
-                             "(default: all but profile)")
+                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays,profile,"
+                             "interactive (default: all but profile and interactive)")
     parser.add_argument("--profile", action="store_true",
                         help="add the profile series: per-pass GPU times and work counters of the mesh methods "
                              "(%s unless --methods chooses; smoke: always)" % ", ".join(PROFILE_METHODS))
@@ -1000,7 +1046,7 @@ def main():
     os.makedirs(args.output, exist_ok=True)
 
     series = set(args.series.split(","))
-    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays", "profile"}
+    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays", "profile", "interactive"}
     if unknown:
         sys.exit("hexvolume_bench: unknown series: " + ", ".join(sorted(unknown)))
     if args.profile or args.smoke:
@@ -1109,6 +1155,25 @@ def main():
                 print("  long rays %-16s %8d cells  %-16s lost %d  step limit %d  truncated %d  %.0f segments/pixel"
                       "  %.2f s" % (method, row["cells"], row["view"], row["lost_rays"], row["step_limit_hits"],
                                     row["truncated_pixels"], row["segments_per_pixel"], row["median_frame_s"]),
+                      flush=True)
+
+    if "interactive" in series:
+        # Still against interactive frames (issue #16): bluntfin at 512x512 (smoke: the
+        # built-in mesh at its size), the hexahedral methods.
+        stage.resize(size if args.smoke else 512)
+        interactive_methods = [m for m in all_methods if m[0] in ("hex-adaptive", "hex-quadrature-4")
+                               and (keep is None or m[0] in keep)]
+        for name, grid, array in datasets(args.data, ["builtin"] if args.smoke else ["bluntfin"]):
+            prop = volume_property(grid, array)
+            for method, family, make in interactive_methods:
+                row = measure_interactive(stage, grid, array, prop, make, frames)
+                row.update({"series": "interactive", "dataset": name, "cells": grid.GetNumberOfCells(),
+                            "method": method, "family": family, "size": stage.size})
+                rows.append(row)
+                print("  interactive %-16s %s %dx%d: still %7.3f s  interactive %7.3f s (%.0f fps asked, distance %d)"
+                      "  ratio %5.2f  RMSE %6.2f /255" % (
+                          method, name, stage.size, stage.size, row["still_frame_s"], row["interactive_frame_s"],
+                          INTERACTIVE_RATE, row["image_sample_distance"], row["time_ratio"] or 0.0, row["rmse"]),
                       flush=True)
 
     command = "scripts/bench " + " ".join(sys.argv[1:])
