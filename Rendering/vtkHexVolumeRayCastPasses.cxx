@@ -48,6 +48,25 @@ protected:
 
 namespace
 {
+// (Re)make `texture` an immutable width x height image of `format` when its size changed.
+void ResizeImage(GLuint& texture, int size[2], int width, int height, GLenum format)
+{
+  if (texture && size[0] == width && size[1] == height)
+  {
+    return;
+  }
+  if (texture)
+  {
+    glDeleteTextures(1, &texture);
+  }
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, format, width, height);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  size[0] = width;
+  size[1] = height;
+}
+
 // Column-major float copy of a vtkMatrix4x4 (VTK matrices are row-major).
 std::array<float, 16> ColumnMajor(vtkMatrix4x4* m)
 {
@@ -554,33 +573,15 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
   {
     return false;
   }
-  if (lists && (this->HeadSize[0] != width || this->HeadSize[1] != height))
+  if (lists)
   {
-    if (this->HeadTexture)
-    {
-      glDeleteTextures(1, &this->HeadTexture);
-    }
-    glGenTextures(1, &this->HeadTexture);
-    glBindTexture(GL_TEXTURE_2D, this->HeadTexture);
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, width, height);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    this->HeadSize[0] = width;
-    this->HeadSize[1] = height;
+    ResizeImage(this->HeadTexture, this->HeadSize, width, height, GL_R32UI);
   }
   // The resumable resolve's result image (made here, before any texture unit is given
   // to the depth copy: a raw bind below would unbind it behind vtkOpenGLState's back).
-  if (!shaders.ResolveCS.empty() && (this->ResultSize[0] != width || this->ResultSize[1] != height))
+  if (!shaders.ResolveCS.empty())
   {
-    if (this->ResultTexture)
-    {
-      glDeleteTextures(1, &this->ResultTexture);
-    }
-    glGenTextures(1, &this->ResultTexture);
-    glBindTexture(GL_TEXTURE_2D, this->ResultTexture);
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, width, height);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    this->ResultSize[0] = width;
-    this->ResultSize[1] = height;
+    ResizeImage(this->ResultTexture, this->ResultSize, width, height, GL_RGBA32F);
   }
   const long long wanted = std::max<long long>(4LL * width * height, 1 << 16);
   if (lists && this->FragmentCapacity < wanted)
