@@ -89,6 +89,21 @@ int vtkHexahedralVolumeRepresentation::GetHexVolumeLostRays()
   return static_cast<int>(this->HexVolumeMapper->GetLastNumberOfLostRays());
 }
 
+int vtkHexahedralVolumeRepresentation::GetHexVolumeImageSampleDistance()
+{
+  return this->HexVolumeMapper->GetLastImageSampleDistance();
+}
+
+void vtkHexahedralVolumeRepresentation::SetAutoAdjustSampleDistances(int adjust)
+{
+  this->HexVolumeMapper->SetAutoAdjustSampleDistances(adjust != 0);
+}
+
+void vtkHexahedralVolumeRepresentation::SetMaximumImageSampleDistance(int distance)
+{
+  this->HexVolumeMapper->SetMaximumImageSampleDistance(distance);
+}
+
 void vtkHexahedralVolumeRepresentation::SetMethod(int method)
 {
   this->HexVolumeMapper->SetMethod(method);

@@ -43,6 +43,8 @@ public:
   void SetHexVolumeSampleDimensions(int x, int y, int z);
   void SetHexVolumeSampleDistance(double distance);
   void SetEarlyRayTerminationOpacity(double opacity);
+  void SetAutoAdjustSampleDistances(int adjust);
+  void SetMaximumImageSampleDistance(int distance);
   ///@}
 
   /// The mapper (its counters say what was uploaded and when).
@@ -55,6 +57,8 @@ public:
   int* GetHexVolumeUploadCounts() VTK_SIZEHINT(3);
   int GetHexVolumeRenderedCells();
   int GetHexVolumeLostRays();
+  /// The ray spacing of the last frame (pixels): coarser in ParaView's interactive renders.
+  int GetHexVolumeImageSampleDistance();
   ///@}
 
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,

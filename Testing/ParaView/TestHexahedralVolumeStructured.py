@@ -1,9 +1,14 @@
 """pvbatch: a structured grid (../shared/data/bluntfin/bluntfin.vts) offers the
 "Hexahedral Volume" representation, which renders all of its cells as hexahedra
-(no tetrahedralisation) and shows the flow (non-background pixels)."""
+(no tetrahedralisation) and shows the flow (non-background pixels).
+Interaction: ParaView's interactive renders (the view allots 1/5 s for the frame) are
+cast at a coarser pixel spacing and the still render after them at one ray per pixel;
+with "Coarser While Interacting" off, interactive renders are full resolution too
+(the HexVolumeImageSampleDistance information property)."""
 import os
 import sys
 import tempfile
+import time
 
 from paraview.simple import *  # noqa: F401,F403
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -41,5 +46,36 @@ if cells != 39 * 31 * 31:
     sys.exit(1)
 if lit < len(image) // 20:
     print("FAIL: nearly empty image")
+    sys.exit(1)
+
+
+def spacing():
+    display.SMProxy.UpdatePropertyInformation()
+    return display.SMProxy.GetProperty("HexVolumeImageSampleDistance").GetElement(0)
+
+
+def interactive_render():
+    view.GetActiveCamera().Azimuth(10.0)
+    view.SMProxy.InteractiveRender()
+
+
+start = time.time()
+Render(view)  # noqa: F405  (a frame that compiles no shader: the cost the spacing is chosen from)
+still_seconds = time.time() - start
+still = spacing()
+interactive_render()
+interactive = spacing()
+Render(view)  # noqa: F405
+after = spacing()
+display.HexVolumeAutoAdjustSampleDistances = 0
+interactive_render()
+off = spacing()
+print("pixel spacing: still %d, interactive %d, still after it %d, interactive with the setting off %d; "
+      "a still frame took %.3f s" % (still, interactive, after, off, still_seconds))
+# ParaView allots an interactive frame at most 1/5 s: a still frame slower than that
+# must be cast coarser when interacting (on a machine fast enough, it need not be).
+coarser = interactive > 1 if still_seconds > 0.2 else interactive >= 1
+if not (still == 1 and coarser and after == 1 and off == 1):
+    print("FAIL: interactive renders should be coarser than still ones, and exact with the setting off")
     sys.exit(1)
 print("OK")

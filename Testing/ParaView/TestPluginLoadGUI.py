@@ -13,6 +13,7 @@ passed) and the GUI quits. The images stay in $HEXVOLUME_GUI_OUTPUT."""
 import json
 import os
 import subprocess
+import time
 import traceback
 
 result = os.environ["HEXVOLUME_GUI_RESULT"]
@@ -106,6 +107,25 @@ try:
     Render(view)
     volume_png = os.path.join(out, "gui-volume.png")
     SaveScreenshot(volume_png, view, ImageResolution=[size, size], TransparentBackground=0)
+
+    # Interaction: the GUI's interactive renders are cast coarser when a still frame
+    # costs more than the 1/5 s ParaView allots them, and the still render after them
+    # at one ray per pixel (the HexVolumeImageSampleDistance information property).
+    def spacing():
+        display.SMProxy.UpdatePropertyInformation()
+        return display.SMProxy.GetProperty("HexVolumeImageSampleDistance").GetElement(0)
+    start = time.time()
+    Render(view)
+    still_seconds = time.time() - start
+    still = spacing()
+    view.SMProxy.InteractiveRender()
+    interactive = spacing()
+    Render(view)
+    after = spacing()
+    coarser = interactive > 1 if still_seconds > 0.2 else interactive >= 1
+    check(still == 1 and coarser and after == 1,
+          "pixel spacing: still %d, interactive %d, still after it %d (a still frame took %.3f s)"
+          % (still, interactive, after, still_seconds))
 
     # The footprint of the mesh: the same view, the mesh as a flat white surface.
     display.SetRepresentationType("Surface")
