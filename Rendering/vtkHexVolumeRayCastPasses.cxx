@@ -350,6 +350,7 @@ std::string vtkHexVolumeRayCastPasses::CommonDefinitions()
   s += Define("HV_COUNTER_RESCUED_STEPS", RescuedSteps);
   s += Define("HV_COUNTER_CELL_SEGMENTS", CellSegments);
   s += Define("HV_COUNTER_SUSPENDED_RAYS", SuspendedRays);
+  s += Define("HV_WORK_GROUP_EDGE", kWorkGroupEdge);
   s += Define("HV_COUNTER_INTEGRATED_PIECES", IntegratedPieces);
   s += Define("HV_COUNTER_PATCH_TESTS", PatchTests);
   s += Define("HV_COUNTER_TRANSFER_FUNCTION_READS", TransferFunctionReads);
@@ -882,7 +883,7 @@ bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, int wi
     resolve->SetUniform2i("Band", band);
     resolve->SetUniformi("Resuming", 0);
     ++this->Bands;
-    GLuint active = dispatch((width + 15) / 16, (bandRows + 15) / 16);
+    GLuint active = dispatch((width + kWorkGroupEdge - 1) / kWorkGroupEdge, (bandRows + kWorkGroupEdge - 1) / kWorkGroupEdge);
     resolve->SetUniformi("Resuming", 1);
     while (active > 0 && (finished = this->Dispatches < maxDispatches))
     {
@@ -890,7 +891,8 @@ bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, int wi
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ActiveRaysInBinding, this->Buffers[ActiveRaysInBinding]);
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ActiveRaysOutBinding, this->Buffers[ActiveRaysOutBinding]);
       resolve->SetUniformi("ActiveRays", static_cast<int>(active));
-      active = dispatch((active + 255) / 256, 1);
+      const GLuint perGroup = kWorkGroupEdge * kWorkGroupEdge;
+      active = dispatch((active + perGroup - 1) / perGroup, 1);
     }
   }
   glBindImageTexture(1, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);

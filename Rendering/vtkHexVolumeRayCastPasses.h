@@ -120,6 +120,9 @@ public:
   /// crossings and Newton iterations of its integration, a list scan), so 64 steps
   /// stay far below that, and well within any GPU watchdog.
   static constexpr int kStepsPerDispatch = 64;
+  /// Edge of a resumable resolve's work group (square tiles of rays; resumed rays are
+  /// dispatched kWorkGroupEdge^2 to a group), #defined for the shader as HV_WORK_GROUP_EDGE.
+  static constexpr int kWorkGroupEdge = 16;
 
   /**
    * A shader source with the declarations every pass shares substituted in

@@ -1,7 +1,7 @@
 // Declarations of a resumable resolve pass (compute), shared by the mesh mappers that
 // have one (vtkHexVolumeRayCastPasses::Render). The viewport is resolved in bands of
 // rows; the first dispatch of a band has one invocation per pixel of the band
-// (8x8 tiles, so neighbouring rays run side by side), each later dispatch one per ray
+// (square tiles, so neighbouring rays run side by side), each later dispatch one per ray
 // that the previous one suspended. A ray's index is its pixel's within the band.
 // At an image sample distance s > 1 (SampleSpacing) the rays are those of a coarse
 // grid of ceil(width / s) x ceil(height / s) samples and the band's rows are coarse
@@ -9,7 +9,7 @@
 // viewport), whose boundary-crossing list is exactly that ray's, and its result is
 // stored at k in Result, for the composite pass to reconstruct. At s = 1 a sample is
 // a pixel and every index below is the full-resolution one.
-layout(local_size_x = 16, local_size_y = 16) in;
+layout(local_size_x = HV_WORK_GROUP_EDGE, local_size_y = HV_WORK_GROUP_EDGE) in;
 
 // What a suspended ray carries to the next dispatch (the mapper's layout).
 layout(std430, binding = HV_RAY_STATE_BINDING) coherent buffer RayStateBuffer { vec4 RayState[]; };
