@@ -333,6 +333,7 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       m->SetInputData(grid);
       m->SetIntegrationMethod(method->Setting);
       m->SetQuadratureOrder(this->QuadratureOrder);
+      m->SetErrorTolerance(this->ErrorTolerance);
       m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
       m->SetImageSampleDistance(this->ImageSampleDistance);
       m->SetMinimumImageSampleDistance(this->MinimumImageSampleDistance);
@@ -420,6 +421,7 @@ void vtkHexVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Method: " << kMethods[this->Method].Name << "\n";
   os << indent << "QuadratureOrder: " << this->QuadratureOrder << "\n";
+  os << indent << "ErrorTolerance: " << this->ErrorTolerance << "\n";
   os << indent << "SampleDimensions: " << this->SampleDimensions[0] << " " << this->SampleDimensions[1] << " "
      << this->SampleDimensions[2] << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";

@@ -85,6 +85,16 @@ public:
   ///@}
 
   ///@{
+  /**
+   * For the hexahedral methods: the absolute error allowed per pixel and channel of the
+   * premultiplied RGBA image, 0..0.1 (default 1/512; 0: the fixed rule and whole chords).
+   * See vtkHexahedralRayCastMapper::SetErrorTolerance.
+   */
+  vtkSetClampMacro(ErrorTolerance, double, 0.0, 0.1);
+  vtkGetMacro(ErrorTolerance, double);
+  ///@}
+
+  ///@{
   /// Points of the resampled grid for the REGULAR methods (default 128 x 128 x 128).
   vtkSetVector3Macro(SampleDimensions, int);
   vtkGetVector3Macro(SampleDimensions, int);
@@ -174,6 +184,7 @@ protected:
 
   int Method = QUADRATURE;
   int QuadratureOrder = 4;
+  double ErrorTolerance = 1.0 / 512.0;
   int SampleDimensions[3] = { 128, 128, 128 };
   double SampleDistance = 0.0;
   double EarlyRayTerminationOpacity = 0.999;

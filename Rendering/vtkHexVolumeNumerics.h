@@ -588,6 +588,32 @@ constexpr double kNegligibleTransmittance = 1e-7;
 /// Most sub-pieces one piece is cut into.
 constexpr int kMaxQuadratureSubPieces = 4096;
 
+/// Equal sub-pieces that keep each quadrature piece's optical depth below about n / 2.
+template <typename T>
+inline int QuadratureSubPieces(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi, int n)
+{
+  const T tauMax = std::max(std::max(tfi.Tau(EvaluateCubic(c, la)), tfi.Tau(EvaluateCubic(c, lb))), T(0));
+  const T pieces = std::ceil(tauMax * L * (lb - la) / (T(0.5) * T(n)));
+  return pieces > T(1) ? static_cast<int>(std::min(pieces, T(kMaxQuadratureSubPieces))) : 1;
+}
+
+/// The n-point rule on each of `count` equal sub-pieces of [la, lb], composited front to
+/// back until the transmittance is negligible.
+template <typename T>
+inline PieceResult<T> IntegrateSubPiecesQuadrature(const T c[4], T la, T lb, T L,
+  const IntervalLinear<T>& tfi, int count, int n, const T* nodes, const T* weights)
+{
+  PieceResult<T> result;
+  const T h = lb - la;
+  for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
+  {
+    const T a = la + h * T(k) / T(count);
+    const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
+    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights));
+  }
+  return result;
+}
+
 /**
  * Quadrature integration of a piece (Miranda & Celes, "Accurate volume rendering of unstructured hexahedral meshes";
  * docs/hexahedral-ray-casting.md). exp(-depth) is resolved by an
@@ -600,20 +626,114 @@ template <typename T>
 inline PieceResult<T> IntegratePieceQuadrature(const T c[4], T la, T lb, T L,
   const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights)
 {
-  PieceResult<T> result;
-  const T h = lb - la;
-  if (!(h > T(0)))
+  if (!(lb - la > T(0)))
+  {
+    return PieceResult<T>();
+  }
+  const int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
+  return IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
+}
+
+//------------------------------------------------------------------------------
+// Error control (docs/error-control.md)
+//------------------------------------------------------------------------------
+
+/// Most sub-pieces an error-controlled piece is cut into (chords), and most halvings
+/// of an error-controlled quadrature piece.
+constexpr int kMaxControlledSubPieces = 64;
+constexpr int kMaxQuadratureRefinements = 6;
+
+/**
+ * The largest difference between two piece results, over the colour channels and the
+ * transmittance: how far apart they are in the premultiplied RGBA image, seen with
+ * nothing in front (the transmittance's difference reaches the pixel through
+ * whatever lies behind, at most 1 per channel).
+ */
+template <typename T>
+inline T PieceDifference(const PieceResult<T>& a, const PieceResult<T>& b)
+{
+  const Vec3<T> dc = glm::abs(a.Color - b.Color);
+  return std::max(std::max(dc.x, dc.y), std::max(dc.z, std::abs(a.Transmittance - b.Transmittance)));
+}
+
+/**
+ * How much a piece's result moves per unit of scalar error and of world length: in
+ * interval `tfi` (kappa, tau linear in s), with tau at most tauMax and kappa at most
+ * kappaMax over the piece, a scalar off by at most delta over a length D changes the
+ * colour and the transmittance by at most delta D ScalarSensitivity
+ * (docs/error-control.md, section 2).
+ */
+template <typename T>
+inline T ScalarSensitivity(const IntervalLinear<T>& tfi, T tauMax, T kappaMax)
+{
+  const Vec3<T> ks = glm::abs(tfi.KappaSlope);
+  const T kappaSlope = std::max(ks.x, std::max(ks.y, ks.z));
+  return kappaSlope * tauMax + std::abs(tfi.TauSlope) * (T(1) + T(2) * kappaMax);
+}
+
+/// The scalar error allowed along a piece: the ray's budget per unit length, seen
+/// through the transmittance in front, over the piece's sensitivity.
+template <typename T>
+inline T AllowedScalarDeviation(T errorPerLength, T frontTransmittance, T sensitivity)
+{
+  const T budget = errorPerLength / std::max(frontTransmittance, T(1e-30));
+  return sensitivity > T(0) ? budget / sensitivity : T(1e30);
+}
+
+/**
+ * Equal sub-pieces (in lambda) of [la, lb] whose chords stay within `allowed` of the
+ * cubic: a chord over a length h is within h^2 max|f''| / 8 of f, and f'' is linear,
+ * so its largest magnitude is at an end.
+ */
+template <typename T>
+inline int ChordSubPieces(const T c[4], T la, T lb, T allowed)
+{
+  const T f2 = std::max(std::abs(T(2) * c[2] + T(6) * c[3] * la), std::abs(T(2) * c[2] + T(6) * c[3] * lb));
+  const T n = std::ceil((lb - la) * std::sqrt(f2 / (T(8) * allowed)));
+  return n > T(1) ? static_cast<int>(std::min(n, T(kMaxControlledSubPieces))) : 1;
+}
+
+/**
+ * Quadrature to a budget: the piece is integrated on its depth-limited sub-pieces with
+ * the n-point rule and, as an estimate, with the rule of `estimateOrder` < n points
+ * (half the order): if the two agree within `budget`, the n-point result is kept (the
+ * lower order's error bounds it). Otherwise the sub-pieces are halved until two
+ * successive results are within `budget` (the finer is kept), at most
+ * kMaxQuadratureRefinements times.
+ */
+template <typename T>
+inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T lb, T L,
+  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights, int estimateOrder,
+  const T* estimateNodes, const T* estimateWeights, T budget)
+{
+  if (!(lb - la > T(0)))
+  {
+    return PieceResult<T>();
+  }
+  int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
+  PieceResult<T> result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
+  if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
   {
     return result;
   }
-  const T tauMax = std::max(std::max(tfi.Tau(EvaluateCubic(c, la)), tfi.Tau(EvaluateCubic(c, lb))), T(0));
-  const T pieces = std::ceil(tauMax * L * h / (T(0.5) * T(n)));
-  const int count = pieces > T(1) ? static_cast<int>(std::min(pieces, T(kMaxQuadratureSubPieces))) : 1;
-  for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
+  if (estimateOrder < n &&
+    PieceDifference(result,
+      IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimateOrder, estimateNodes, estimateWeights)) <=
+      budget)
   {
-    const T a = la + h * T(k) / T(count);
-    const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
-    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights));
+    return result;
+  }
+  for (int refinement = 0; refinement < kMaxQuadratureRefinements && 2 * count <= kMaxQuadratureSubPieces;
+       ++refinement)
+  {
+    count *= 2;
+    const PieceResult<T> finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
+    const T difference = PieceDifference(result, finer);
+    result = finer;
+    if (difference <= budget)
+    {
+      break;
+    }
   }
   return result;
 }
@@ -699,20 +819,25 @@ struct SegmentIntegrator
   int QuadratureOrder = 4;
   const T* Nodes = nullptr;   // Gauss-Legendre nodes on [-1,1], QuadratureOrder of them
   const T* Weights = nullptr;
+  /// Error control's estimate for Quadrature: the rule of half the order (EstimateOrder
+  /// = max(QuadratureOrder / 2, 1) points; none: refinement only).
+  int EstimateOrder = 0;
+  const T* EstimateNodes = nullptr;
+  const T* EstimateWeights = nullptr;
   const float* PsiTable = nullptr; // AdaptiveLinear with a table; nullptr: exact psi
   int PsiTableSize = 0;
+  /// Error control: the error the ray may gather per unit of world length (0: none,
+  /// the fixed rule and whole chords), and the ray's transmittance in front of the
+  /// segment (docs/error-control.md).
+  T ErrorPerLength = T(0);
+  T FrontTransmittance = T(1);
 };
 
+/// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
 template <typename T>
-inline PieceResult<T> IntegratePiece(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
+inline PieceResult<T> IntegratePieceLinear(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
   const SegmentIntegrator<T>& integrator)
 {
-  if (integrator.Method == IntegrationMethod::Quadrature)
-  {
-    return IntegratePieceQuadrature(
-      c, la, lb, L, tfi, integrator.QuadratureOrder, integrator.Nodes, integrator.Weights);
-  }
-  // Adaptive linear: f is taken linear between the split points.
   const T sF = EvaluateCubic(c, la);
   const T sB = EvaluateCubic(c, lb);
   const T tauF = std::max(tfi.Tau(sF), T(0));
@@ -726,6 +851,66 @@ inline PieceResult<T> IntegratePiece(const T c[4], T la, T lb, T L, const Interv
     ? LookupPsi(integrator.PsiTable, integrator.PsiTableSize, tauF * D, tauB * D)
     : T(ExactPsi(double(tauF * D), double(tauB * D)));
   return PartialPreIntegration(tfi.Kappa(sF), tfi.Kappa(sB), tauF, tauB, D, psi);
+}
+
+/**
+ * Adaptive linear to a budget: the piece is cut into ChordSubPieces, so that each
+ * chord is within the scalar error the ray's budget allows here, and each sub-piece
+ * is pre-integrated.
+ */
+template <typename T>
+inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
+  const SegmentIntegrator<T>& integrator, T frontTransmittance)
+{
+  const T sF = EvaluateCubic(c, la);
+  const T sB = EvaluateCubic(c, lb);
+  const T tauMax = std::max(std::max(tfi.Tau(sF), tfi.Tau(sB)), T(0));
+  if (!(tauMax > T(0)))
+  {
+    return PieceResult<T>(); // tau is monotone over the piece: zero at both ends, zero
+  }
+  const Vec3<T> kF = tfi.Kappa(sF);
+  const Vec3<T> kB = tfi.Kappa(sB);
+  const T kappaMax = std::max(std::max(std::max(kF.x, kF.y), kF.z), std::max(std::max(kB.x, kB.y), kB.z));
+  const T allowed = AllowedScalarDeviation(
+    integrator.ErrorPerLength, frontTransmittance, ScalarSensitivity(tfi, tauMax, kappaMax));
+  const int count = ChordSubPieces(c, la, lb, allowed);
+  PieceResult<T> result;
+  const T h = lb - la;
+  for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
+  {
+    const T a = la + h * T(k) / T(count);
+    const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
+    CompositeFrontToBack(result, IntegratePieceLinear(c, a, b, L, tfi, integrator));
+  }
+  return result;
+}
+
+/// One piece with the integrator's method; `frontTransmittance` is the ray's in front
+/// of the piece (used by error control only).
+template <typename T>
+inline PieceResult<T> IntegratePiece(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
+  const SegmentIntegrator<T>& integrator, T frontTransmittance = T(1))
+{
+  const bool controlled = integrator.ErrorPerLength > T(0);
+  if (integrator.Method == IntegrationMethod::Quadrature)
+  {
+    if (controlled)
+    {
+      const T budget = integrator.ErrorPerLength * L * (lb - la) / std::max(frontTransmittance, T(1e-30));
+      const bool estimate = integrator.EstimateNodes && integrator.EstimateOrder > 0;
+      return IntegratePieceQuadratureControlled(c, la, lb, L, tfi, integrator.QuadratureOrder, integrator.Nodes,
+        integrator.Weights, estimate ? integrator.EstimateOrder : integrator.QuadratureOrder,
+        integrator.EstimateNodes, integrator.EstimateWeights, budget);
+    }
+    return IntegratePieceQuadrature(
+      c, la, lb, L, tfi, integrator.QuadratureOrder, integrator.Nodes, integrator.Weights);
+  }
+  if (controlled)
+  {
+    return IntegratePieceLinearControlled(c, la, lb, L, tfi, integrator, frontTransmittance);
+  }
+  return IntegratePieceLinear(c, la, lb, L, tfi, integrator);
 }
 
 /**
@@ -819,7 +1004,9 @@ inline PieceResult<T> IntegrateSegment(const T c[4], T L, const TransferFunction
   ForEachPiece(
     c, tf,
     [&](T la, T lb, int k) {
-      CompositeFrontToBack(acc, IntegratePiece(c, la, lb, L, IntervalFunctions(tf, k), integrator));
+      CompositeFrontToBack(acc,
+        IntegratePiece(c, la, lb, L, IntervalFunctions(tf, k), integrator,
+          integrator.FrontTransmittance * acc.Transmittance));
     },
     carried);
   return acc;

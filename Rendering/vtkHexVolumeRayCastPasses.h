@@ -85,7 +85,7 @@ public:
     RescuedSteps,  // walk steps that found their exit only with the relaxed test
     // Counted only by a shader variant compiled with HV_PROFILE (SetProfile); zero
     // otherwise. Each invocation sums them locally and adds them once at its end.
-    IntegratedPieces,      // pieces integrated (IntegratePiece calls)
+    IntegratedPieces,      // (sub-)pieces integrated: rule applications, pre-integrations
     PatchTests,            // ray/bilinear-patch tests of the walk (faces tried for an exit)
     TransferFunctionReads, // floats read from the transfer-function nodes by the integration
     PsiTableReads,         // floats read from the psi table (4 per lookup)

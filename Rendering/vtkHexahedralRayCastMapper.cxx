@@ -114,7 +114,86 @@ public:
   std::string Definitions;
   int DefinedMethod = -1;
   int DefinedOrder = -1;
+  bool DefinedErrorControl = false;
+  // Error control: the mesh's bounding box (centred), the transfer function's largest
+  // ScalarSensitivity (mapped scalars), where the curved-cell bits start.
+  double Bounds[6] = { 0, 0, 0, 0, 0, 0 };
+  double CurvedSensitivity = 0.0;
+  uint32_t CurvedCellsOffset = 0;
+  vtkIdType NumberOfCurvedCells = 0;
 };
+
+namespace
+{
+// The share of the tolerance the integration may spend; a quarter goes to stopping
+// rays early, the rest covers the psi table and float rounding.
+constexpr double kIntegrationShare = 0.5;
+constexpr double kTerminationShare = 0.25;
+
+// The largest ScalarSensitivity of the transfer function's intervals (per unit of the
+// mapped scalar): how much a pixel can move per unit of scalar error and length. Steps
+// (coincident nodes) have none here: a step's crossing is found exactly on the cubic.
+double LargestScalarSensitivity(const std::vector<float>& nodes)
+{
+  const size_t n = nodes.size() / 5;
+  double largest = 0.0;
+  for (size_t k = 0; k + 1 < n; ++k)
+  {
+    const float* lo = &nodes[5 * k];
+    const float* hi = &nodes[5 * (k + 1)];
+    const double ds = double(hi[0]) - double(lo[0]);
+    if (!(ds > 0.0))
+    {
+      continue;
+    }
+    hvn::IntervalLinear<double> f;
+    f.TauSlope = (double(hi[1]) - double(lo[1])) / ds;
+    f.KappaSlope = hvn::Vec3<double>(hi[2] - lo[2], hi[3] - lo[3], hi[4] - lo[4]) / ds;
+    const double tauMax = std::max(std::max(double(lo[1]), double(hi[1])), 0.0);
+    const double kappaMax = std::max({ double(lo[2]), double(lo[3]), double(lo[4]), double(hi[2]),
+      double(hi[3]), double(hi[4]) });
+    largest = std::max(largest, hvn::ScalarSensitivity(f, tauMax, kappaMax));
+  }
+  return largest;
+}
+
+// A bound on how far the field along a straight parametric path can be from the field
+// along the ray (docs/error-control.md, section 4): the world map's non-affine part
+// moves a point of a straight parametric path off the ray by at most (|a4| + |a5| +
+// |a6| + 3 |a7|) / 4 in world units (a chord's bound from the second derivative, at most
+// 2 (|a4| + |a5| + |a6|) + 6 |a7| in the unit cube), ||J^-1|| at the centre turns that into
+// parametric units, and the field's parametric gradient is at most the length of its
+// largest partial derivatives. 0 for a parallelepiped.
+double StraightPathDeviation(const hvn::Vec3<double> x[8], const double f[8])
+{
+  hvn::Vec3<double> ax[8];
+  hvn::TrilinearCoefficients(x, ax);
+  const double bend =
+    0.25 * (glm::length(ax[4]) + glm::length(ax[5]) + glm::length(ax[6]) + 3.0 * glm::length(ax[7]));
+  if (!(bend > 0.0))
+  {
+    return 0.0;
+  }
+  const hvn::Mat3<double> jacobian = hvn::TrilinearJacobian(ax, hvn::Vec3<double>(0.5));
+  const double det = glm::determinant(jacobian);
+  if (!(std::abs(det) > 0.0) || !std::isfinite(det))
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  const hvn::Mat3<double> inverse = glm::inverse(jacobian);
+  double norm = 0.0;
+  for (int j = 0; j < 3; ++j)
+  {
+    norm += glm::dot(inverse[j], inverse[j]);
+  }
+  double a[8];
+  hvn::TrilinearCoefficients(f, a);
+  const double dr = std::abs(a[1]) + std::abs(a[4]) + std::abs(a[5]) + std::abs(a[7]);
+  const double ds = std::abs(a[2]) + std::abs(a[4]) + std::abs(a[6]) + std::abs(a[7]);
+  const double dt = std::abs(a[3]) + std::abs(a[5]) + std::abs(a[6]) + std::abs(a[7]);
+  return bend * std::sqrt(norm) * std::sqrt(dr * dr + ds * ds + dt * dt);
+}
+}
 
 vtkStandardNewMacro(vtkHexahedralRayCastMapper);
 
@@ -130,6 +209,22 @@ vtkHexahedralRayCastMapper::~vtkHexahedralRayCastMapper() = default;
 vtkIdType vtkHexahedralRayCastMapper::GetNumberOfEmptyCells() const
 {
   return this->Impl->NumberOfEmptyCells;
+}
+
+vtkIdType vtkHexahedralRayCastMapper::GetNumberOfCurvedCells() const
+{
+  return this->Impl->NumberOfCurvedCells;
+}
+
+void vtkHexahedralRayCastMapper::SetErrorTolerance(double tolerance)
+{
+  tolerance = std::min(std::max(tolerance, 0.0), 0.1);
+  if (tolerance != this->ErrorTolerance)
+  {
+    this->ErrorTolerance = tolerance;
+    this->InvalidateTables(); // the curved-cell bits depend on it
+    this->Modified();
+  }
 }
 
 const double* vtkHexahedralRayCastMapper::GetMeshCenter() const
@@ -210,6 +305,10 @@ bool vtkHexahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   gl.Upload(NeighborsBinding, neighborData.data(), neighborData.size() * sizeof(int32_t));
   gl.Upload(Passes::BoundaryBinding, boundary.data(), boundary.size() * sizeof(uint32_t));
   this->Impl->NumberOfBoundaryFaces = static_cast<vtkIdType>(boundary.size());
+  for (int k = 0; k < 6; ++k)
+  {
+    this->Impl->Bounds[k] = mesh->GetBounds()[k] - mesh->GetCenter()[k / 2];
+  }
   this->NumberOfCells = numCells;
   return true;
 }
@@ -270,13 +369,69 @@ void vtkHexahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* tra
     }
   }
   this->Impl->NumberOfEmptyCells = empty;
+  this->Impl->CurvedCellsOffset = static_cast<uint32_t>(visible.size());
+  this->Impl->NumberOfCurvedCells = 0;
+  if (this->ErrorTolerance > 0.0 && !cellScalars)
+  {
+    this->AppendCurvedCells(transferFunction, visible);
+  }
   this->GetPasses().Upload(Passes::TableBinding, visible.data(), visible.size() * sizeof(uint32_t));
+}
+
+// Error control: one bit per cell after the visible bits, set where a straight
+// parametric path can be further from the ray's field than the tolerance allows along
+// any ray (the budget per length of the longest ray, the bounding box's diagonal, with
+// nothing in front). Only such cells pay for the true path (IntegrateCurvedSegment).
+void vtkHexahedralRayCastMapper::AppendCurvedCells(
+  vtkLinearizedTransferFunction* transferFunction, std::vector<uint32_t>& bits)
+{
+  Internals& impl = *this->Impl;
+  vtkHexahedralMesh* mesh = impl.Mesh;
+  impl.CurvedSensitivity =
+    LargestScalarSensitivity(transferFunction->GetShaderTable(this->GetScalarOrigin(), this->GetScalarScale()));
+  const double* b = impl.Bounds;
+  const double diagonal = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+    (b[5] - b[4]) * (b[5] - b[4]));
+  const vtkIdType numCells = mesh->GetNumberOfCells();
+  const size_t offset = bits.size();
+  bits.resize(offset + static_cast<size_t>((numCells + 31) / 32), 0u);
+  if (!(impl.CurvedSensitivity > 0.0) || !(diagonal > 0.0))
+  {
+    return;
+  }
+  const double allowed = kIntegrationShare * this->ErrorTolerance / diagonal / impl.CurvedSensitivity;
+  const std::vector<double>& points = mesh->GetPoints();
+  const std::vector<double>& scalars = mesh->GetScalars();
+  const std::vector<vtkIdType>& cellPoints = mesh->GetCellPoints();
+  const std::vector<signed char>& orientation = mesh->GetOrientation();
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    if (orientation[c] == 0)
+    {
+      continue;
+    }
+    hvn::Vec3<double> x[8];
+    double f[8];
+    for (int k = 0; k < 8; ++k)
+    {
+      const size_t id = static_cast<size_t>(cellPoints[8 * c + k]);
+      x[k] = hvn::Vec3<double>(points[3 * id], points[3 * id + 1], points[3 * id + 2]);
+      f[k] = double(this->MapScalar(scalars[id]));
+    }
+    if (StraightPathDeviation(x, f) > allowed)
+    {
+      bits[offset + static_cast<size_t>(c / 32)] |= 1u << (c % 32);
+      ++impl.NumberOfCurvedCells;
+    }
+  }
 }
 
 std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
 {
   Internals& impl = *this->Impl;
-  if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder)
+  const bool errorControl = this->ErrorTolerance > 0.0;
+  if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder &&
+    impl.DefinedErrorControl == errorControl)
   {
     return impl.Definitions;
   }
@@ -302,8 +457,19 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
     d += Passes::Define("HV_QUADRATURE_ORDER", this->QuadratureOrder);
     d += Passes::Define("HV_QUADRATURE_NODES", RuleLiterals(rule.Nodes.data(), this->QuadratureOrder));
     d += Passes::Define("HV_QUADRATURE_WEIGHTS", RuleLiterals(rule.Weights.data(), this->QuadratureOrder));
+    // Error control's estimate: the rule of half the order (vtkHexVolumeNumerics.h).
+    const int estimateOrder = std::max(this->QuadratureOrder / 2, 1);
+    const hvn::GaussLegendreRule& estimate = hvn::GetGaussLegendreRule(estimateOrder);
+    d += Passes::Define("HV_ESTIMATE_ORDER", estimateOrder);
+    d += Passes::Define("HV_ESTIMATE_NODES", RuleLiterals(estimate.Nodes.data(), estimateOrder));
+    d += Passes::Define("HV_ESTIMATE_WEIGHTS", RuleLiterals(estimate.Weights.data(), estimateOrder));
+  }
+  if (errorControl)
+  {
+    d += Passes::Define("HV_ERROR_CONTROL", 1);
   }
   impl.Definitions = d;
+  impl.DefinedErrorControl = errorControl;
   impl.DefinedMethod = this->IntegrationMethod;
   impl.DefinedOrder = this->QuadratureOrder;
   return d;
@@ -313,6 +479,19 @@ void vtkHexahedralRayCastMapper::SetShaderParameters(vtkShaderProgram* program)
 {
   program->SetUniformi("CellScalars", this->Impl->Mesh->GetCellScalars() ? 1 : 0);
   program->SetUniformf("PatchSlack", 1e-4f);
+  if (this->ErrorTolerance > 0.0)
+  {
+    const Internals& impl = *this->Impl;
+    const float lo[3] = { float(impl.Bounds[0]), float(impl.Bounds[2]), float(impl.Bounds[4]) };
+    const float hi[3] = { float(impl.Bounds[1]), float(impl.Bounds[3]), float(impl.Bounds[5]) };
+    program->SetUniformf("IntegrationTolerance", static_cast<float>(kIntegrationShare * this->ErrorTolerance));
+    program->SetUniform3f("MeshBoundsMin", lo);
+    program->SetUniform3f("MeshBoundsMax", hi);
+    program->SetUniformf("CurvedSensitivity", static_cast<float>(impl.CurvedSensitivity));
+    program->SetUniformi("CurvedCellsOffset", static_cast<int>(impl.CurvedCellsOffset));
+    const double stop = std::min(1.0 - this->EarlyRayTerminationOpacity, kTerminationShare * this->ErrorTolerance);
+    program->SetUniformf("MinimumTransmittance", static_cast<float>(stop));
+  }
 }
 
 void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
@@ -321,4 +500,5 @@ void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntegrationMethod: " << (this->IntegrationMethod == QUADRATURE ? "Quadrature" : "AdaptiveLinear")
      << "\n";
   os << indent << "QuadratureOrder: " << this->QuadratureOrder << "\n";
+  os << indent << "ErrorTolerance: " << this->ErrorTolerance << "\n";
 }

@@ -41,7 +41,9 @@
 #include "HexVolumeModule.h" // For export macro
 #include "vtkMeshRayCastMapper.h"
 
-#include <memory> // For the internals
+#include <cstdint> // For the curved-cell bits
+#include <memory>  // For the internals
+#include <vector>  // For the curved-cell bits
 
 class HEXVOLUME_EXPORT vtkHexahedralRayCastMapper : public vtkMeshRayCastMapper
 {
@@ -76,6 +78,27 @@ public:
   vtkGetMacro(QuadratureOrder, int);
   ///@}
 
+  ///@{
+  /**
+   * The absolute error allowed per pixel and channel of the premultiplied RGBA image
+   * (the reference renderer's meaning; default 1/512, half an 8-bit step). With a
+   * tolerance, the resolve is compiled with error control (docs/error-control.md): the
+   * adaptive method cuts each piece until its chords are close enough to the cubic,
+   * quadrature halves its sub-pieces until successive results agree, both spending the
+   * tolerance along the ray weighted by the transmittance in front; cells whose
+   * parametric path is too far from straight for the tolerance (found at upload) are
+   * integrated along the true path, mapped back by Newton; and rays stop once their
+   * transmittance is below a quarter of the tolerance (or 1 - EarlyRayTerminationOpacity,
+   * if smaller). 0 compiles today's fixed rule and whole chords. Changing between two
+   * non-zero values recompiles nothing; the curved-cell bits are recomputed.
+   */
+  void SetErrorTolerance(double tolerance);
+  vtkGetMacro(ErrorTolerance, double);
+  ///@}
+
+  /// Cells marked at upload for integration along the true parametric path (error control).
+  vtkIdType GetNumberOfCurvedCells() const;
+
 protected:
   vtkHexahedralRayCastMapper();
   ~vtkHexahedralRayCastMapper() override;
@@ -83,6 +106,7 @@ protected:
   bool UploadGeometry(vtkUnstructuredGrid* grid) override;
   bool UploadScalars(vtkDataArray* array, int association) override;
   void UploadTables(vtkLinearizedTransferFunction* transferFunction) override;
+  void AppendCurvedCells(vtkLinearizedTransferFunction* transferFunction, std::vector<uint32_t>& bits);
   std::string GetShaderDefinitions() override;
   void SetShaderParameters(vtkShaderProgram* program) override;
   unsigned int GetBoundaryMode() const override;
@@ -91,6 +115,7 @@ protected:
 
   int IntegrationMethod = QUADRATURE;
   int QuadratureOrder = 4;
+  double ErrorTolerance = 1.0 / 512.0;
 
   class Internals;
   std::unique_ptr<Internals> Impl;

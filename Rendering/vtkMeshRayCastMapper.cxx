@@ -153,6 +153,11 @@ double vtkMeshRayCastMapper::GetScalarScale() const
 
 void vtkMeshRayCastMapper::UploadTables(vtkLinearizedTransferFunction*) {}
 
+void vtkMeshRayCastMapper::InvalidateTables()
+{
+  this->Base->TablesValid = false;
+}
+
 void vtkMeshRayCastMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   Internals& b = *this->Base;

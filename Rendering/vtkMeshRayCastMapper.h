@@ -198,7 +198,9 @@ public:
   /**
    * Profile counters of the last frame (Profile on; 0 otherwise), summed over all rays.
    * IntegratedPieces: pieces integrated (a cell segment is cut into pieces at the
-   * transfer function's nodes and the cubic's extrema). PatchTests: ray/bilinear-patch
+   * transfer function's nodes and the cubic's extrema; a piece cut further, into
+   * quadrature sub-pieces or, under error control, into chords, counts each part).
+   * PatchTests: ray/bilinear-patch
    * intersection tests of the walk's exit searches (6 per cell tried, the walk back to
    * a ray origin inside the mesh included). TransferFunctionReads
    * and PsiTableReads: floats the integration reads from the transfer-function node
@@ -236,6 +238,8 @@ protected:
   virtual bool UploadGeometry(vtkUnstructuredGrid* grid) = 0;
   virtual bool UploadScalars(vtkDataArray* array, int association) = 0;
   virtual void UploadTables(vtkLinearizedTransferFunction* transferFunction);
+  /// Have UploadTables called again before the next frame (a setting it depends on changed).
+  void InvalidateTables();
   ///@}
 
   ///@{

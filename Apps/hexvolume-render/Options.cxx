@@ -149,6 +149,16 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
           throw InputError("--order must be in 1..16");
         }
       } },
+    { "--error-tolerance", nullptr, "E",
+      "error allowed per pixel and channel of the hexahedral methods, 0..0.1\n"
+      "(default 1/512 = 0.001953125; 0: fixed quadrature order, whole chords)",
+      [&o](Value a, Value v) {
+        o.ErrorTolerance = hexvolume::ParseNumber(a, v);
+        if (!(o.ErrorTolerance >= 0.0 && o.ErrorTolerance <= 0.1))
+        {
+          throw InputError("--error-tolerance must be in 0..0.1");
+        }
+      } },
     { "--image-sample-distance", nullptr, "S",
       "cast rays every S pixels, 1..32, and interpolate (mesh methods);\n"
       "default: chosen from the update rate (1 for still frames)",

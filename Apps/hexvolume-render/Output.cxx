@@ -98,7 +98,8 @@ void hexvolume::PrintReport(
        << ", \"first_frame_s\": " << result.FirstFrame << ", \"time_per_frame_s\": " << result.TimePerFrame
        << ", \"frames\": " << result.Frames << ", \"camera_path\": " << (o.CameraPath ? "true" : "false")
        << ", \"lost_rays\": " << result.LostRays << ", \"bytes_per_cell\": " << result.BytesPerCell
-       << ", \"image_sample_distance\": " << result.ImageSampleDistance << ", \"update_rate\": " << o.UpdateRate;
+       << ", \"image_sample_distance\": " << result.ImageSampleDistance << ", \"update_rate\": " << o.UpdateRate
+       << ", \"error_tolerance\": " << o.ErrorTolerance;
     if (result.Compared)
     {
       os << ", \"rmse\": " << result.RMSE << ", \"max_error\": " << result.MaximumError;

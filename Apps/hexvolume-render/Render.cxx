@@ -60,6 +60,7 @@ vtkSmartPointer<vtkHexVolumeMapper> MakeHexVolumeMapper(const Scene& scene, cons
   mapper->SetInputData(scene.Grid);
   mapper->SetMethod(vtkHexVolumeMapper::GetMethodFromName(o.Method.c_str()));
   mapper->SetQuadratureOrder(o.Order);
+  mapper->SetErrorTolerance(o.ErrorTolerance);
   mapper->SetSampleDimensions(o.Resample);
   mapper->SetSampleDistance(o.Step);
   mapper->SetAutoAdjustSampleDistances(o.ImageSampleDistance == 0);

@@ -114,6 +114,11 @@ void vtkHexahedralVolumeRepresentation::SetQuadratureOrder(int order)
   this->HexVolumeMapper->SetQuadratureOrder(order);
 }
 
+void vtkHexahedralVolumeRepresentation::SetErrorTolerance(double tolerance)
+{
+  this->HexVolumeMapper->SetErrorTolerance(tolerance);
+}
+
 void vtkHexahedralVolumeRepresentation::SetHexVolumeSampleDimensions(int x, int y, int z)
 {
   this->HexVolumeMapper->SetSampleDimensions(x, y, z);

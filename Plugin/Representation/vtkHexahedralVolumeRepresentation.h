@@ -40,6 +40,7 @@ public:
   /// Forwarded to vtkHexVolumeMapper.
   void SetMethod(int method);
   void SetQuadratureOrder(int order);
+  void SetErrorTolerance(double tolerance);
   void SetHexVolumeSampleDimensions(int x, int y, int z);
   void SetHexVolumeSampleDistance(double distance);
   void SetEarlyRayTerminationOpacity(double opacity);

@@ -22,13 +22,21 @@
 // The profile variant's counts of this invocation (vtkMeshRayCastMapper::SetProfile):
 // plain sums, which the including shader adds into Counters once at its end (an atomic
 // per piece would cost more than the piece). Not compiled otherwise.
-uint ProfilePieces = 0u;       // IntegratePiece calls
+uint ProfilePieces = 0u;       // (sub-)pieces integrated: rule applications, pre-integrations
 uint ProfilePatchTests = 0u;   // ray/patch tests, counted by the including shader
 uint ProfileNodeReads = 0u;    // floats read from TFNodes
 uint ProfilePsiReads = 0u;     // floats read from PsiTable
 #endif
+#ifndef HV_ESTIMATE_ORDER
+#define HV_ESTIMATE_ORDER 1
+#define HV_ESTIMATE_NODES 0.0
+#define HV_ESTIMATE_WEIGHTS 2.0
+#endif
 const float QuadratureNodes[HV_QUADRATURE_ORDER] = float[HV_QUADRATURE_ORDER](HV_QUADRATURE_NODES);
 const float QuadratureWeights[HV_QUADRATURE_ORDER] = float[HV_QUADRATURE_ORDER](HV_QUADRATURE_WEIGHTS);
+// Error control's estimate: the rule of half the order (HV_ESTIMATE_ORDER points).
+const float EstimateNodes[HV_ESTIMATE_ORDER] = float[HV_ESTIMATE_ORDER](HV_ESTIMATE_NODES);
+const float EstimateWeights[HV_ESTIMATE_ORDER] = float[HV_ESTIMATE_ORDER](HV_ESTIMATE_WEIGHTS);
 
 const int kCornerParametric[24] = int[24](0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,
   0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1);
@@ -449,8 +457,11 @@ void CompositeFrontToBack(inout PieceResult front, PieceResult back)
 
 // One Gauss-Legendre rule over the piece (accurate while its depth is below about
 // HV_QUADRATURE_ORDER / 2).
-PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, bool estimate)
 {
+#ifdef HV_PROFILE
+  ++ProfilePieces;
+#endif
   PieceResult result = EmptyPiece();
   float h = lb - la;
   if (!(h > 0.0))
@@ -468,13 +479,15 @@ PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, Int
   {
     return result;
   }
-  for (int i = 0; i < HV_QUADRATURE_ORDER; ++i)
+  int order = estimate ? HV_ESTIMATE_ORDER : HV_QUADRATURE_ORDER;
+  for (int i = 0; i < order; ++i)
   {
-    float x = 0.5 * h * (QuadratureNodes[i] + 1.0);
+    float x = 0.5 * h * ((estimate ? EstimateNodes[i] : QuadratureNodes[i]) + 1.0);
     float s = EvaluateCubic(g, x);
     float tau = max(e0 + x * (e1 + x * (e2 + x * e3)), 0.0);
     float depthToX = L * x * (e0 + x * (e1 / 2.0 + x * (e2 / 3.0 + x * e3 / 4.0)));
-    result.Color += (0.5 * h * L * QuadratureWeights[i] * tau * exp(-max(depthToX, 0.0))) *
+    float weight = estimate ? EstimateWeights[i] : QuadratureWeights[i];
+    result.Color += (0.5 * h * L * weight * tau * exp(-max(depthToX, 0.0))) *
       IntervalKappa(tfi, s);
   }
   return result;
@@ -483,26 +496,38 @@ PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, Int
 const float kNegligibleTransmittance = 1e-7;
 const int kMaxQuadratureSubPieces = 4096;
 
-// Thick pieces cut into equal sub-pieces of depth at most HV_QUADRATURE_ORDER / 2 (tau is
-// monotone over a piece), composited until the transmittance is negligible.
-PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+// Equal sub-pieces that keep each quadrature piece's optical depth below about
+// HV_QUADRATURE_ORDER / 2 (tau is monotone over a piece).
+int QuadratureSubPieces(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  float tauMax = max(max(IntervalTau(tfi, EvaluateCubic(c, la)), IntervalTau(tfi, EvaluateCubic(c, lb))), 0.0);
+  float pieces = ceil(tauMax * L * (lb - la) / (0.5 * float(HV_QUADRATURE_ORDER)));
+  return pieces > 1.0 ? int(min(pieces, float(kMaxQuadratureSubPieces))) : 1;
+}
+
+PieceResult IntegrateSubPiecesQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, int count,
+  bool estimate)
 {
   PieceResult result = EmptyPiece();
   float h = lb - la;
-  if (!(h > 0.0))
-  {
-    return result;
-  }
-  float tauMax = max(max(IntervalTau(tfi, EvaluateCubic(c, la)), IntervalTau(tfi, EvaluateCubic(c, lb))), 0.0);
-  float pieces = ceil(tauMax * L * h / (0.5 * float(HV_QUADRATURE_ORDER)));
-  int count = pieces > 1.0 ? int(min(pieces, float(kMaxQuadratureSubPieces))) : 1;
   for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)
   {
     float a = la + h * float(k) / float(count);
     float b = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
-    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi));
+    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, estimate));
   }
   return result;
+}
+
+// Thick pieces cut into equal sub-pieces (QuadratureSubPieces), composited until the
+// transmittance is negligible.
+PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  if (!(lb - la > 0.0))
+  {
+    return EmptyPiece();
+  }
+  return IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, QuadratureSubPieces(c, la, lb, L, tfi), false);
 }
 
 PieceResult PartialPreIntegration(vec3 kappaF, vec3 kappaB, float tauF, float tauB, float D, float psi)
@@ -539,14 +564,12 @@ float LookupPsi(float tauFrontTimesD, float tauBackTimesD)
   return (1.0 - v) * ((1.0 - u) * p00 + u * p10) + v * ((1.0 - u) * p01 + u * p11);
 }
 
-PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
+PieceResult IntegratePieceLinear(vec4 c, float la, float lb, float L, IntervalLinear tfi)
 {
 #ifdef HV_PROFILE
   ++ProfilePieces;
 #endif
-#if HV_INTEGRATION_METHOD == HV_QUADRATURE
-  return IntegratePieceQuadrature(c, la, lb, L, tfi);
-#else
   float sF = EvaluateCubic(c, la);
   float sB = EvaluateCubic(c, lb);
   float tauF = max(IntervalTau(tfi, sF), 0.0);
@@ -558,6 +581,133 @@ PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear t
   }
   float psi = LookupPsi(tauF * D, tauB * D);
   return PartialPreIntegration(IntervalKappa(tfi, sF), IntervalKappa(tfi, sB), tauF, tauB, D, psi);
+}
+
+#ifdef HV_ERROR_CONTROL
+// Error control (vtkHexahedralRayCastMapper::ErrorTolerance > 0; docs/error-control.md).
+// The ray's budget per unit of world length and its transmittance in front of the
+// segment being integrated, set by the including shader.
+float ErrorPerLength = 0.0;
+float FrontTransmittance = 1.0;
+const int kMaxControlledSubPieces = 64;
+const int kMaxQuadratureRefinements = 6;
+
+float PieceDifference(PieceResult a, PieceResult b)
+{
+  vec3 dc = abs(a.Color - b.Color);
+  return max(max(dc.x, dc.y), max(dc.z, abs(a.Transmittance - b.Transmittance)));
+}
+
+float ScalarSensitivity(IntervalLinear tfi, float tauMax, float kappaMax)
+{
+  vec3 ks = abs(tfi.KappaSlope);
+  float kappaSlope = max(ks.x, max(ks.y, ks.z));
+  return kappaSlope * tauMax + abs(tfi.TauSlope) * (1.0 + 2.0 * kappaMax);
+}
+
+float AllowedScalarDeviation(float errorPerLength, float frontTransmittance, float sensitivity)
+{
+  float budget = errorPerLength / max(frontTransmittance, 1e-30);
+  return sensitivity > 0.0 ? budget / sensitivity : 1e30;
+}
+
+int ChordSubPieces(vec4 c, float la, float lb, float allowed)
+{
+  float f2 = max(abs(2.0 * c.z + 6.0 * c.w * la), abs(2.0 * c.z + 6.0 * c.w * lb));
+  float n = ceil((lb - la) * sqrt(f2 / (8.0 * allowed)));
+  return n > 1.0 ? int(min(n, float(kMaxControlledSubPieces))) : 1;
+}
+
+PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float L, IntervalLinear tfi, float budget)
+{
+  if (!(lb - la > 0.0))
+  {
+    return EmptyPiece();
+  }
+  int count = QuadratureSubPieces(c, la, lb, L, tfi);
+  PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
+  if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
+  {
+    return result;
+  }
+  if (HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER &&
+    PieceDifference(result, IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, true)) <= budget)
+  {
+    return result;
+  }
+  for (int refinement = 0; refinement < kMaxQuadratureRefinements && 2 * count <= kMaxQuadratureSubPieces;
+       ++refinement)
+  {
+    count *= 2;
+    PieceResult finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
+    float difference = PieceDifference(result, finer);
+    result = finer;
+    if (difference <= budget)
+    {
+      break;
+    }
+  }
+  return result;
+}
+
+PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, IntervalLinear tfi,
+  float frontTransmittance)
+{
+  float sF = EvaluateCubic(c, la);
+  float sB = EvaluateCubic(c, lb);
+  float tauMax = max(max(IntervalTau(tfi, sF), IntervalTau(tfi, sB)), 0.0);
+  if (!(tauMax > 0.0))
+  {
+#ifdef HV_PROFILE
+    ++ProfilePieces; // counted as IntegratePieceLinear counts it
+#endif
+    return EmptyPiece();
+  }
+  vec3 kF = IntervalKappa(tfi, sF);
+  vec3 kB = IntervalKappa(tfi, sB);
+  float kappaMax = max(max(max(kF.x, kF.y), kF.z), max(max(kB.x, kB.y), kB.z));
+  float allowed =
+    AllowedScalarDeviation(ErrorPerLength, frontTransmittance, ScalarSensitivity(tfi, tauMax, kappaMax));
+  int count = ChordSubPieces(c, la, lb, allowed);
+  PieceResult result = EmptyPiece();
+  float h = lb - la;
+  for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)
+  {
+    float a = la + h * float(k) / float(count);
+    float b = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
+    CompositeFrontToBack(result, IntegratePieceLinear(c, a, b, L, tfi));
+  }
+  return result;
+}
+#endif
+
+// One piece with the compiled method; `frontTransmittance` is the ray's in front of
+// the piece (used by error control only).
+PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear tfi, float frontTransmittance)
+{
+#if HV_INTEGRATION_METHOD == HV_QUADRATURE
+#ifdef HV_ERROR_CONTROL
+  float budget = ErrorPerLength * L * (lb - la) / max(frontTransmittance, 1e-30);
+  return IntegratePieceQuadratureControlled(c, la, lb, L, tfi, budget);
+#else
+  return IntegratePieceQuadrature(c, la, lb, L, tfi);
+#endif
+#else
+#ifdef HV_ERROR_CONTROL
+  return IntegratePieceLinearControlled(c, la, lb, L, tfi, frontTransmittance);
+#else
+  return IntegratePieceLinear(c, la, lb, L, tfi);
+#endif
+#endif
+}
+
+// The ray's transmittance in front of a piece, acc being the segment's so far.
+float PieceFront(PieceResult acc)
+{
+#ifdef HV_ERROR_CONTROL
+  return FrontTransmittance * acc.Transmittance;
+#else
+  return acc.Transmittance;
 #endif
 }
 
@@ -580,11 +730,11 @@ void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, bool first,
   {
     float node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
     float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
-    CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, CursorInterval(cursor)));
+    CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, CursorInterval(cursor), PieceFront(acc)));
     start = cross;
     StepCursor(cursor, increasing);
   }
-  CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, CursorInterval(cursor)));
+  CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, CursorInterval(cursor), PieceFront(acc)));
 }
 
 // The interval where this invocation's last IntegrateSegment ended (the C++

@@ -58,6 +58,51 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
   return finite;
 }
 
+#ifdef HV_ERROR_CONTROL
+// Error control (vtkHexahedralRayCastMapper::ErrorTolerance; docs/error-control.md).
+uniform float IntegrationTolerance; // the share of the tolerance the integration may use
+uniform vec3 MeshBoundsMin;         // the mesh's bounding box, centred model coordinates
+uniform vec3 MeshBoundsMax;
+uniform float CurvedSensitivity;    // the transfer function's largest ScalarSensitivity
+uniform int CurvedCellsOffset;      // first word of the curved-cell bits in VisibleCells
+const int kMaxCurvedParts = 16;
+
+// The ray's budget per unit of world length: the tolerance spread over the longest
+// path the ray can have inside the mesh, its chord of the bounding box.
+float RayErrorPerLength(vec3 o, vec3 d, float worldLength, float tMax)
+{
+  // An axis the ray is parallel to gives +-1e30 either side (inside that slab) or a
+  // slab the ray misses: no division by zero.
+  vec3 inverse = 1.0 / vec3(abs(d.x) > 1e-30 ? d.x : 1e-30, abs(d.y) > 1e-30 ? d.y : 1e-30,
+    abs(d.z) > 1e-30 ? d.z : 1e-30);
+  vec3 ta = (MeshBoundsMin - o) * inverse;
+  vec3 tb = (MeshBoundsMax - o) * inverse;
+  vec3 lo = min(ta, tb);
+  vec3 hi = max(ta, tb);
+  float tIn = max(max(max(lo.x, lo.y), lo.z), 0.0);
+  float tOut = min(min(min(hi.x, hi.y), hi.z), tMax);
+  float chord = max(tOut - tIn, 0.0) * worldLength;
+  return IntegrationTolerance / max(chord, 1e-30);
+}
+
+// Set at upload where a straight parametric path may be too far from the true one for
+// the tolerance (vtkHexahedralRayCastMapper::UploadTables).
+bool CellIsCurved(uint cell)
+{
+  return ((VisibleCells[uint(CurvedCellsOffset) + (cell >> 5)] >> (cell & 31u)) & 1u) != 0u;
+}
+
+// The field at the ray's point lambda of the segment, the point mapped back to the cell
+// (Newton from the straight path's point); where that fails, the straight path's value.
+float FieldOnRay(float a[8], vec3 ax[8], float size, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
+  float lambda, vec4 straight)
+{
+  vec3 p;
+  bool found = InvertTrilinear(ax, o + mix(t0, t1, lambda) * d, mix(p0, p1, lambda), 8, 1e-5, 1e-6 * size, p);
+  return found ? EvaluateTrilinear(a, clamp(p, 0.0, 1.0)) : EvaluateCubic(straight, lambda);
+}
+#endif
+
 // Nearest crossing out of the cell beyond t0 (forward), or into it before t0
 // (backward). Crossings within CrossingTolerance of t0 count (a ray through an edge
 // may hit the next face a rounding error before t0); the direction test (leaving
@@ -250,6 +295,57 @@ void StoreRay(uint index, Ray r)
   RayState[base + 4u] = vec4(r.LastT, 0.0, 0.0, 0.0);
 }
 
+#ifdef HV_ERROR_CONTROL
+// A segment through a curved cell, integrated along the true path: the straight path's
+// cubic is compared with the field at the ray's points lambda = 1/3, 2/3; the segment is
+// cut into as many parts as that difference needs for the tolerance (a straight path's
+// error falls with the square of the part's length), each the cubic through four points
+// of the ray mapped back to the cell (as for a collapsed cell, SegmentCubic).
+void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
+  float worldLength, vec4 straight)
+{
+  float f[8];
+  for (int k = 0; k < 8; ++k)
+  {
+    f[k] = Scalars[c.Ids[k]];
+  }
+  float a[8];
+  TrilinearCoefficients(f, a);
+  vec3 ax[8];
+  TrilinearCoefficientsVec(c.X, ax);
+  float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+  float fEnd = EvaluateCubic(straight, 1.0);
+  float f13 = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, 1.0 / 3.0, straight);
+  float f23 = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, 2.0 / 3.0, straight);
+  float deviation =
+    max(abs(f13 - EvaluateCubic(straight, 1.0 / 3.0)), abs(f23 - EvaluateCubic(straight, 2.0 / 3.0)));
+  float allowed = AllowedScalarDeviation(ErrorPerLength, r.Acc.Transmittance, CurvedSensitivity);
+  int parts = int(min(ceil(sqrt(deviation / allowed)), float(kMaxCurvedParts)));
+  float L = (t1 - t0) * worldLength;
+  if (parts <= 1)
+  {
+    float samples[4] = float[4](straight.x, f13, f23, fEnd);
+    FrontTransmittance = r.Acc.Transmittance;
+    CompositeFrontToBack(r.Acc, IntegrateSegment(CubicThroughSamples(samples), L));
+    return;
+  }
+  float fStart = straight.x;
+  for (int k = 0; k < parts && r.Acc.Transmittance > MinimumTransmittance; ++k)
+  {
+    float l0 = float(k) / float(parts);
+    float l1 = float(k + 1) / float(parts);
+    float samples[4];
+    samples[0] = fStart;
+    samples[1] = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, mix(l0, l1, 1.0 / 3.0), straight);
+    samples[2] = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, mix(l0, l1, 2.0 / 3.0), straight);
+    samples[3] = k + 1 == parts ? fEnd : FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, l1, straight);
+    FrontTransmittance = r.Acc.Transmittance;
+    CompositeFrontToBack(r.Acc, IntegrateSegment(CubicThroughSamples(samples), L / float(parts)));
+    fStart = samples[3];
+  }
+}
+#endif
+
 const int kMaxStalledSteps = 64;
 
 // Look at the crossings from the first again.
@@ -364,7 +460,19 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
   vec4 cubic;
   if (CellIsVisible(cell) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic))
   {
+#ifdef HV_ERROR_CONTROL
+    if (CellScalars == 0 && !c.Collapsed && CellIsCurved(cell))
+    {
+      IntegrateCurvedSegment(r, c, o, d, t0, t1, p0, p1, worldLength, cubic);
+    }
+    else
+    {
+      FrontTransmittance = r.Acc.Transmittance;
+      CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
+    }
+#else
     CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
+#endif
   }
   if (clipped || r.Acc.Transmittance <= MinimumTransmittance)
   {
@@ -527,6 +635,9 @@ void main()
   PixelRay(fragCoord, o, d);
   float worldLength = length(ModelToWorldLinear * d);
   float tMax = DepthLimit(fragCoord, o, d);
+#ifdef HV_ERROR_CONTROL
+  ErrorPerLength = RayErrorPerLength(o, d, worldLength, tMax);
+#endif
   int steps = 0;
   while (steps < StepsPerDispatch && r.Phase != kPhaseDone)
   {

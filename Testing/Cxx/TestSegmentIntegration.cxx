@@ -115,6 +115,37 @@ int TestSegmentIntegration(int, char*[])
     HV_CHECK(cubicError < 0.05, "adaptive linear on the cubic: " << cubicError);
   }
 
+  // Error control (docs/error-control.md): with a budget of `tolerance` over the
+  // segment's length, both methods are within it on the cubic (adaptive with exact psi:
+  // the chords are the only approximation; with the table, its own error adds).
+  for (double tolerance : { 1.0 / 16.0, 1.0 / 64.0, 1.0 / 255.0, 1.0 / 1024.0, 1.0 / 8192.0 })
+  {
+    hvn::SegmentIntegrator<double> adaptive;
+    adaptive.Method = hvn::IntegrationMethod::AdaptiveLinear;
+    adaptive.ErrorPerLength = tolerance / L;
+    const double exactError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), adaptive), truth);
+    vtkNew<vtkPartialPreIntegrationTable> psi;
+    adaptive.PsiTable = psi->GetTable();
+    adaptive.PsiTableSize = psi->GetSize();
+    const double tableError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), adaptive), truth);
+    hvn::SegmentIntegrator<double> quadrature = Quadrature<double>(4, nodes, weights);
+    const hvn::GaussLegendreRule& estimate = hvn::GetGaussLegendreRule(2);
+    quadrature.EstimateOrder = 2;
+    quadrature.EstimateNodes = estimate.Nodes.data();
+    quadrature.EstimateWeights = estimate.Weights.data();
+    quadrature.ErrorPerLength = tolerance / L;
+    const double quadratureError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), quadrature), truth);
+    // Behind a transmittance of 0.1 the budget is ten times larger, and so may be the error.
+    quadrature.FrontTransmittance = 0.1;
+    const double behindError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), quadrature), truth);
+    std::cout << "error control, tolerance " << tolerance << ": adaptive exact psi " << exactError << ", psi table "
+              << tableError << ", quadrature-4 " << quadratureError << ", behind T = 0.1 " << behindError << "\n";
+    HV_CHECK(exactError <= tolerance, "controlled adaptive, exact psi: " << exactError << " > " << tolerance);
+    HV_CHECK(tableError <= tolerance + 1e-3, "controlled adaptive, psi table: " << tableError);
+    HV_CHECK(quadratureError <= tolerance, "controlled quadrature: " << quadratureError << " > " << tolerance);
+    HV_CHECK(behindError <= 10.0 * tolerance, "controlled quadrature behind T = 0.1: " << behindError);
+  }
+
   // Optically thick: extinction 1e4 per unit length, constant colour, along the
   // cubic (so pieces split at the nodes too). The colour is kappa (1 - T) exactly; one
   // Gauss-Legendre rule over a piece of depth ~1e4 misses it by far, sub-pieces of
