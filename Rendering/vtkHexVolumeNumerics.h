@@ -671,13 +671,24 @@ inline T ScalarSensitivity(const IntervalLinear<T>& tfi, T tauMax, T kappaMax)
   return kappaSlope * tauMax + std::abs(tfi.TauSlope) * (T(1) + T(2) * kappaMax);
 }
 
-/// The scalar error allowed along a piece: the ray's budget per unit length, seen
-/// through the transmittance in front, over the piece's sensitivity.
+/**
+ * The error a piece may make (docs/error-control.md, section 1): a share spread along
+ * the ray (errorPerLength per unit of world length, seen through the transmittance in
+ * front) plus a share in proportion to the piece's opacity (the opacities of a ray's
+ * pieces, each seen through its front transmittance, sum to at most 1).
+ */
 template <typename T>
-inline T AllowedScalarDeviation(T errorPerLength, T frontTransmittance, T sensitivity)
+inline T PieceBudget(T errorPerLength, T errorPerOpacity, T length, T opacity, T frontTransmittance)
 {
-  const T budget = errorPerLength / std::max(frontTransmittance, T(1e-30));
-  return sensitivity > T(0) ? budget / sensitivity : T(1e30);
+  return errorPerLength * length / std::max(frontTransmittance, T(1e-30)) + errorPerOpacity * opacity;
+}
+
+/// The scalar error allowed along a piece of world length `length`: its budget over
+/// the piece's sensitivity.
+template <typename T>
+inline T AllowedScalarDeviation(T budget, T length, T sensitivity)
+{
+  return sensitivity > T(0) && length > T(0) ? budget / (length * sensitivity) : T(1e30);
 }
 
 /**
@@ -696,7 +707,8 @@ inline int ChordSubPieces(const T c[4], T la, T lb, T allowed)
 /**
  * Quadrature to a budget: the piece is integrated on its depth-limited sub-pieces with
  * the n-point rule and, as an estimate, with the rule of `estimateOrder` < n points
- * (half the order): if the two agree within `budget`, the n-point result is kept (the
+ * (half the order): if the two agree within the budget (`lengthBudget`, the share spread
+ * along the ray, plus `errorPerOpacity` times the piece's opacity), the n-point result is kept (the
  * lower order's error bounds it). Otherwise the sub-pieces are halved until two
  * successive results are within `budget` (the finer is kept), at most
  * kMaxQuadratureRefinements times.
@@ -704,7 +716,7 @@ inline int ChordSubPieces(const T c[4], T la, T lb, T allowed)
 template <typename T>
 inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T lb, T L,
   const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights, int estimateOrder,
-  const T* estimateNodes, const T* estimateWeights, T budget)
+  const T* estimateNodes, const T* estimateWeights, T lengthBudget, T errorPerOpacity)
 {
   if (!(lb - la > T(0)))
   {
@@ -716,6 +728,8 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
   {
     return result;
   }
+  // The optical depth is exact, so the opacity share of the budget is known here.
+  const T budget = lengthBudget + errorPerOpacity * (T(1) - result.Transmittance);
   if (estimateOrder < n &&
     PieceDifference(result,
       IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimateOrder, estimateNodes, estimateWeights)) <=
@@ -830,6 +844,7 @@ struct SegmentIntegrator
   /// the fixed rule and whole chords), and the ray's transmittance in front of the
   /// segment (docs/error-control.md).
   T ErrorPerLength = T(0);
+  T ErrorPerOpacity = T(0); // the share of the budget in proportion to opacity (PieceBudget)
   T FrontTransmittance = T(1);
 };
 
@@ -872,8 +887,10 @@ inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T
   const Vec3<T> kF = tfi.Kappa(sF);
   const Vec3<T> kB = tfi.Kappa(sB);
   const T kappaMax = std::max(std::max(std::max(kF.x, kF.y), kF.z), std::max(std::max(kB.x, kB.y), kB.z));
-  const T allowed = AllowedScalarDeviation(
-    integrator.ErrorPerLength, frontTransmittance, ScalarSensitivity(tfi, tauMax, kappaMax));
+  const T D = L * (lb - la);
+  const T opacity = T(1) - std::exp(-D * (std::max(tfi.Tau(sF), T(0)) + std::max(tfi.Tau(sB), T(0))) * T(0.5));
+  const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
+  const T allowed = AllowedScalarDeviation(budget, D, ScalarSensitivity(tfi, tauMax, kappaMax));
   const int count = ChordSubPieces(c, la, lb, allowed);
   PieceResult<T> result;
   const T h = lb - la;
@@ -892,16 +909,16 @@ template <typename T>
 inline PieceResult<T> IntegratePiece(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
   const SegmentIntegrator<T>& integrator, T frontTransmittance = T(1))
 {
-  const bool controlled = integrator.ErrorPerLength > T(0);
+  const bool controlled = integrator.ErrorPerLength > T(0) || integrator.ErrorPerOpacity > T(0);
   if (integrator.Method == IntegrationMethod::Quadrature)
   {
     if (controlled)
     {
-      const T budget = integrator.ErrorPerLength * L * (lb - la) / std::max(frontTransmittance, T(1e-30));
+      const T lengthBudget = PieceBudget(integrator.ErrorPerLength, T(0), L * (lb - la), T(0), frontTransmittance);
       const bool estimate = integrator.EstimateNodes && integrator.EstimateOrder > 0;
       return IntegratePieceQuadratureControlled(c, la, lb, L, tfi, integrator.QuadratureOrder, integrator.Nodes,
         integrator.Weights, estimate ? integrator.EstimateOrder : integrator.QuadratureOrder,
-        integrator.EstimateNodes, integrator.EstimateWeights, budget);
+        integrator.EstimateNodes, integrator.EstimateWeights, lengthBudget, integrator.ErrorPerOpacity);
     }
     return IntegratePieceQuadrature(
       c, la, lb, L, tfi, integrator.QuadratureOrder, integrator.Nodes, integrator.Weights);

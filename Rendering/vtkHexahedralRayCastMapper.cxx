@@ -130,68 +130,96 @@ namespace
 constexpr double kIntegrationShare = 0.5;
 constexpr double kTerminationShare = 0.25;
 
-// The largest ScalarSensitivity of the transfer function's intervals (per unit of the
+// The ScalarSensitivity of each interval of the transfer function (per unit of the
 // mapped scalar): how much a pixel can move per unit of scalar error and length. Steps
-// (coincident nodes) have none here: a step's crossing is found exactly on the cubic.
-double LargestScalarSensitivity(const std::vector<float>& nodes)
+// (coincident nodes) and the constant ends have none here: a step's crossing is found
+// exactly on the cubic.
+struct IntervalSensitivities
 {
-  const size_t n = nodes.size() / 5;
-  double largest = 0.0;
-  for (size_t k = 0; k + 1 < n; ++k)
-  {
-    const float* lo = &nodes[5 * k];
-    const float* hi = &nodes[5 * (k + 1)];
-    const double ds = double(hi[0]) - double(lo[0]);
-    if (!(ds > 0.0))
-    {
-      continue;
-    }
-    hvn::IntervalLinear<double> f;
-    f.TauSlope = (double(hi[1]) - double(lo[1])) / ds;
-    f.KappaSlope = hvn::Vec3<double>(hi[2] - lo[2], hi[3] - lo[3], hi[4] - lo[4]) / ds;
-    const double tauMax = std::max(std::max(double(lo[1]), double(hi[1])), 0.0);
-    const double kappaMax = std::max({ double(lo[2]), double(lo[3]), double(lo[4]), double(hi[2]),
-      double(hi[3]), double(hi[4]) });
-    largest = std::max(largest, hvn::ScalarSensitivity(f, tauMax, kappaMax));
-  }
-  return largest;
-}
+  std::vector<double> Scalars; // the nodes' (mapped) scalars
+  std::vector<double> Values;  // interval k, between nodes k and k + 1
+  double Largest = 0.0;
 
-// A bound on how far the field along a straight parametric path can be from the field
-// along the ray (docs/error-control.md, section 4): the world map's non-affine part
-// moves a point of a straight parametric path off the ray by at most (|a4| + |a5| +
-// |a6| + 3 |a7|) / 4 in world units (a chord's bound from the second derivative, at most
-// 2 (|a4| + |a5| + |a6|) + 6 |a7| in the unit cube), ||J^-1|| at the centre turns that into
-// parametric units, and the field's parametric gradient is at most the length of its
-// largest partial derivatives. 0 for a parallelepiped.
+  explicit IntervalSensitivities(const std::vector<float>& nodes)
+  {
+    const size_t n = nodes.size() / 5;
+    for (size_t k = 0; k < n; ++k)
+    {
+      this->Scalars.push_back(double(nodes[5 * k]));
+    }
+    for (size_t k = 0; k + 1 < n; ++k)
+    {
+      const float* lo = &nodes[5 * k];
+      const float* hi = &nodes[5 * (k + 1)];
+      const double ds = double(hi[0]) - double(lo[0]);
+      double value = 0.0;
+      if (ds > 0.0)
+      {
+        hvn::IntervalLinear<double> f;
+        f.TauSlope = (double(hi[1]) - double(lo[1])) / ds;
+        f.KappaSlope = hvn::Vec3<double>(hi[2] - lo[2], hi[3] - lo[3], hi[4] - lo[4]) / ds;
+        const double tauMax = std::max(std::max(double(lo[1]), double(hi[1])), 0.0);
+        const double kappaMax = std::max({ double(lo[2]), double(lo[3]), double(lo[4]), double(hi[2]),
+          double(hi[3]), double(hi[4]) });
+        value = hvn::ScalarSensitivity(f, tauMax, kappaMax);
+      }
+      this->Values.push_back(value);
+      this->Largest = std::max(this->Largest, value);
+    }
+  }
+
+  /// The largest sensitivity of the intervals that scalars in [lo, hi] reach.
+  double LargestIn(double lo, double hi) const
+  {
+    const auto first = std::upper_bound(this->Scalars.begin(), this->Scalars.end(), lo);
+    const auto last = std::lower_bound(this->Scalars.begin(), this->Scalars.end(), hi);
+    // Intervals k with s_k < hi and s_k+1 > lo: from (first - 1) to (last - 1).
+    const ptrdiff_t k0 = std::max<ptrdiff_t>(first - this->Scalars.begin() - 1, 0);
+    const ptrdiff_t k1 = std::min<ptrdiff_t>(last - this->Scalars.begin() - 1, ptrdiff_t(this->Values.size()) - 1);
+    double largest = 0.0;
+    for (ptrdiff_t k = k0; k <= k1; ++k)
+    {
+      largest = std::max(largest, this->Values[static_cast<size_t>(k)]);
+    }
+    return largest;
+  }
+};
+
+// How far the field along a straight parametric path is from the field along the ray
+// (docs/error-control.md, section 4), measured on the cell's longest chords, its four
+// body diagonals and twelve face diagonals: the world midpoint of each is mapped back
+// (Newton) and the field there compared with the field at the parametric midpoint. A
+// straight path's deviation is largest about its middle and grows with the square of
+// its length, so the longest chords give the largest; twice that is returned, for the
+// cubic part of the deviation and chords off the diagonals. 0 for a parallelepiped.
 double StraightPathDeviation(const hvn::Vec3<double> x[8], const double f[8])
 {
   hvn::Vec3<double> ax[8];
   hvn::TrilinearCoefficients(x, ax);
-  const double bend =
-    0.25 * (glm::length(ax[4]) + glm::length(ax[5]) + glm::length(ax[6]) + 3.0 * glm::length(ax[7]));
-  if (!(bend > 0.0))
+  if (!(glm::length(ax[4]) + glm::length(ax[5]) + glm::length(ax[6]) + glm::length(ax[7]) > 0.0))
   {
     return 0.0;
   }
-  const hvn::Mat3<double> jacobian = hvn::TrilinearJacobian(ax, hvn::Vec3<double>(0.5));
-  const double det = glm::determinant(jacobian);
-  if (!(std::abs(det) > 0.0) || !std::isfinite(det))
-  {
-    return std::numeric_limits<double>::infinity();
-  }
-  const hvn::Mat3<double> inverse = glm::inverse(jacobian);
-  double norm = 0.0;
-  for (int j = 0; j < 3; ++j)
-  {
-    norm += glm::dot(inverse[j], inverse[j]);
-  }
   double a[8];
   hvn::TrilinearCoefficients(f, a);
-  const double dr = std::abs(a[1]) + std::abs(a[4]) + std::abs(a[5]) + std::abs(a[7]);
-  const double ds = std::abs(a[2]) + std::abs(a[4]) + std::abs(a[6]) + std::abs(a[7]);
-  const double dt = std::abs(a[3]) + std::abs(a[5]) + std::abs(a[6]) + std::abs(a[7]);
-  return bend * std::sqrt(norm) * std::sqrt(dr * dr + ds * ds + dt * dt);
+  const double size = glm::length(x[6] - x[0]) + glm::length(x[7] - x[1]);
+  // Corner pairs of the diagonals: body (0-6, 1-7, 2-4, 3-5), then each face's two.
+  static const int chords[16][2] = { { 0, 6 }, { 1, 7 }, { 2, 4 }, { 3, 5 }, { 0, 2 }, { 1, 3 }, { 4, 6 },
+    { 5, 7 }, { 0, 5 }, { 1, 4 }, { 3, 6 }, { 2, 7 }, { 0, 7 }, { 3, 4 }, { 1, 6 }, { 2, 5 } };
+  double largest = 0.0;
+  for (const auto& chord : chords)
+  {
+    const int* c0 = hvn::kCornerParametric[chord[0]];
+    const int* c1 = hvn::kCornerParametric[chord[1]];
+    const hvn::Vec3<double> middle(0.5 * (c0[0] + c1[0]), 0.5 * (c0[1] + c1[1]), 0.5 * (c0[2] + c1[2]));
+    hvn::Vec3<double> p;
+    if (!hvn::InvertTrilinear(ax, 0.5 * (x[chord[0]] + x[chord[1]]), middle, 20, 1e-12, 1e-12 * size, p))
+    {
+      return std::numeric_limits<double>::infinity(); // too distorted to tell: follow the true path
+    }
+    largest = std::max(largest, std::abs(hvn::EvaluateTrilinear(a, p) - hvn::EvaluateTrilinear(a, middle)));
+  }
+  return 2.0 * largest;
 }
 }
 
@@ -387,8 +415,9 @@ void vtkHexahedralRayCastMapper::AppendCurvedCells(
 {
   Internals& impl = *this->Impl;
   vtkHexahedralMesh* mesh = impl.Mesh;
-  impl.CurvedSensitivity =
-    LargestScalarSensitivity(transferFunction->GetShaderTable(this->GetScalarOrigin(), this->GetScalarScale()));
+  const IntervalSensitivities sensitivities(
+    transferFunction->GetShaderTable(this->GetScalarOrigin(), this->GetScalarScale()));
+  impl.CurvedSensitivity = sensitivities.Largest;
   const double* b = impl.Bounds;
   const double diagonal = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
     (b[5] - b[4]) * (b[5] - b[4]));
@@ -399,7 +428,9 @@ void vtkHexahedralRayCastMapper::AppendCurvedCells(
   {
     return;
   }
-  const double allowed = kIntegrationShare * this->ErrorTolerance / diagonal / impl.CurvedSensitivity;
+  // The scalar error allowed per cell is the budget over the cell's own sensitivity
+  // (the intervals its corner range reaches: the field stays within it).
+  const double budget = 0.5 * kIntegrationShare * this->ErrorTolerance / diagonal; // the length share
   const std::vector<double>& points = mesh->GetPoints();
   const std::vector<double>& scalars = mesh->GetScalars();
   const std::vector<vtkIdType>& cellPoints = mesh->GetCellPoints();
@@ -418,7 +449,8 @@ void vtkHexahedralRayCastMapper::AppendCurvedCells(
       x[k] = hvn::Vec3<double>(points[3 * id], points[3 * id + 1], points[3 * id + 2]);
       f[k] = double(this->MapScalar(scalars[id]));
     }
-    if (StraightPathDeviation(x, f) > allowed)
+    const double sensitivity = sensitivities.LargestIn(*std::min_element(f, f + 8), *std::max_element(f, f + 8));
+    if (sensitivity > 0.0 && StraightPathDeviation(x, f) * sensitivity > budget)
     {
       bits[offset + static_cast<size_t>(c / 32)] |= 1u << (c % 32);
       ++impl.NumberOfCurvedCells;

@@ -588,6 +588,7 @@ PieceResult IntegratePieceLinear(vec4 c, float la, float lb, float L, IntervalLi
 // The ray's budget per unit of world length and its transmittance in front of the
 // segment being integrated, set by the including shader.
 float ErrorPerLength = 0.0;
+float ErrorPerOpacity = 0.0;
 float FrontTransmittance = 1.0;
 const int kMaxControlledSubPieces = 64;
 const int kMaxQuadratureRefinements = 6;
@@ -605,10 +606,14 @@ float ScalarSensitivity(IntervalLinear tfi, float tauMax, float kappaMax)
   return kappaSlope * tauMax + abs(tfi.TauSlope) * (1.0 + 2.0 * kappaMax);
 }
 
-float AllowedScalarDeviation(float errorPerLength, float frontTransmittance, float sensitivity)
+float PieceBudget(float errorPerLength, float errorPerOpacity, float len, float opacity, float frontTransmittance)
 {
-  float budget = errorPerLength / max(frontTransmittance, 1e-30);
-  return sensitivity > 0.0 ? budget / sensitivity : 1e30;
+  return errorPerLength * len / max(frontTransmittance, 1e-30) + errorPerOpacity * opacity;
+}
+
+float AllowedScalarDeviation(float budget, float len, float sensitivity)
+{
+  return sensitivity > 0.0 && len > 0.0 ? budget / (len * sensitivity) : 1e30;
 }
 
 int ChordSubPieces(vec4 c, float la, float lb, float allowed)
@@ -618,7 +623,8 @@ int ChordSubPieces(vec4 c, float la, float lb, float allowed)
   return n > 1.0 ? int(min(n, float(kMaxControlledSubPieces))) : 1;
 }
 
-PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float L, IntervalLinear tfi, float budget)
+PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float L, IntervalLinear tfi,
+  float lengthBudget, float errorPerOpacity)
 {
   if (!(lb - la > 0.0))
   {
@@ -630,6 +636,7 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
   {
     return result;
   }
+  float budget = lengthBudget + errorPerOpacity * (1.0 - result.Transmittance);
   if (HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER &&
     PieceDifference(result, IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, true)) <= budget)
   {
@@ -666,8 +673,10 @@ PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, 
   vec3 kF = IntervalKappa(tfi, sF);
   vec3 kB = IntervalKappa(tfi, sB);
   float kappaMax = max(max(max(kF.x, kF.y), kF.z), max(max(kB.x, kB.y), kB.z));
-  float allowed =
-    AllowedScalarDeviation(ErrorPerLength, frontTransmittance, ScalarSensitivity(tfi, tauMax, kappaMax));
+  float D = L * (lb - la);
+  float opacity = 1.0 - exp(-D * (max(IntervalTau(tfi, sF), 0.0) + max(IntervalTau(tfi, sB), 0.0)) * 0.5);
+  float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
+  float allowed = AllowedScalarDeviation(budget, D, ScalarSensitivity(tfi, tauMax, kappaMax));
   int count = ChordSubPieces(c, la, lb, allowed);
   PieceResult result = EmptyPiece();
   float h = lb - la;
@@ -687,8 +696,8 @@ PieceResult IntegratePiece(vec4 c, float la, float lb, float L, IntervalLinear t
 {
 #if HV_INTEGRATION_METHOD == HV_QUADRATURE
 #ifdef HV_ERROR_CONTROL
-  float budget = ErrorPerLength * L * (lb - la) / max(frontTransmittance, 1e-30);
-  return IntegratePieceQuadratureControlled(c, la, lb, L, tfi, budget);
+  float lengthBudget = PieceBudget(ErrorPerLength, 0.0, L * (lb - la), 0.0, frontTransmittance);
+  return IntegratePieceQuadratureControlled(c, la, lb, L, tfi, lengthBudget, ErrorPerOpacity);
 #else
   return IntegratePieceQuadrature(c, la, lb, L, tfi);
 #endif

@@ -20,12 +20,14 @@ uniform float CrossingTolerance;
 // The scalar field of a cell along the ray from t0 (parametric p0) to t1 (p1), as a
 // cubic in lambda = (t - t0) / (t1 - t0): along the straight parametric segment, or in
 // a collapsed cell through samples at lambda = 1/3, 2/3 mapped back to the cell.
-bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, out vec4 cubic)
+bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, out vec4 cubic,
+  out float a[8])
 {
   if (CellScalars != 0)
   {
     float s = Scalars[cell];
     cubic = vec4(s, 0.0, 0.0, 0.0);
+    a = float[8](s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     return !(isnan(s) || isinf(s));
   }
   float f[8];
@@ -35,7 +37,6 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
     f[k] = Scalars[c.Ids[k]];
     finite = finite && !(isnan(f[k]) || isinf(f[k]));
   }
-  float a[8];
   TrilinearCoefficients(f, a);
   cubic = CubicAlongSegment(a, p0, p1 - p0);
   if (c.Collapsed)
@@ -67,8 +68,9 @@ uniform float CurvedSensitivity;    // the transfer function's largest ScalarSen
 uniform int CurvedCellsOffset;      // first word of the curved-cell bits in VisibleCells
 const int kMaxCurvedParts = 16;
 
-// The ray's budget per unit of world length: the tolerance spread over the longest
-// path the ray can have inside the mesh, its chord of the bounding box.
+// The ray's budget per unit of world length: half the integration's share of the
+// tolerance spread over the longest path the ray can have inside the mesh, its chord
+// of the bounding box (the other half goes by opacity: ErrorPerOpacity).
 float RayErrorPerLength(vec3 o, vec3 d, float worldLength, float tMax)
 {
   // An axis the ray is parallel to gives +-1e30 either side (inside that slab) or a
@@ -82,7 +84,7 @@ float RayErrorPerLength(vec3 o, vec3 d, float worldLength, float tMax)
   float tIn = max(max(max(lo.x, lo.y), lo.z), 0.0);
   float tOut = min(min(min(hi.x, hi.y), hi.z), tMax);
   float chord = max(tOut - tIn, 0.0) * worldLength;
-  return IntegrationTolerance / max(chord, 1e-30);
+  return 0.5 * IntegrationTolerance / max(chord, 1e-30);
 }
 
 // Set at upload where a straight parametric path may be too far from the true one for
@@ -296,37 +298,29 @@ void StoreRay(uint index, Ray r)
 }
 
 #ifdef HV_ERROR_CONTROL
-// A segment through a curved cell, integrated along the true path: the straight path's
-// cubic is compared with the field at the ray's points lambda = 1/3, 2/3; the segment is
-// cut into as many parts as that difference needs for the tolerance (a straight path's
-// error falls with the square of the part's length), each the cubic through four points
-// of the ray mapped back to the cell (as for a collapsed cell, SegmentCubic).
+// A segment through a curved cell, integrated along the true path where it needs it:
+// the straight path's cubic is compared with the field at the ray's midpoint (mapped
+// back by Newton; a straight path's deviation is largest about its middle); within
+// what the tolerance allows there, the straight cubic is integrated, otherwise the
+// segment is cut into as many parts as the difference needs (a straight path's error
+// falls with the square of the part's length), each the cubic through four points of
+// the ray mapped back to the cell (as for a collapsed cell, SegmentCubic).
 void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
-  float worldLength, vec4 straight)
+  float worldLength, vec4 straight, float a[8])
 {
-  float f[8];
-  for (int k = 0; k < 8; ++k)
-  {
-    f[k] = Scalars[c.Ids[k]];
-  }
-  float a[8];
-  TrilinearCoefficients(f, a);
   vec3 ax[8];
   TrilinearCoefficientsVec(c.X, ax);
   float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
   float fEnd = EvaluateCubic(straight, 1.0);
-  float f13 = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, 1.0 / 3.0, straight);
-  float f23 = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, 2.0 / 3.0, straight);
-  float deviation =
-    max(abs(f13 - EvaluateCubic(straight, 1.0 / 3.0)), abs(f23 - EvaluateCubic(straight, 2.0 / 3.0)));
-  float allowed = AllowedScalarDeviation(ErrorPerLength, r.Acc.Transmittance, CurvedSensitivity);
-  int parts = int(min(ceil(sqrt(deviation / allowed)), float(kMaxCurvedParts)));
+  float deviation = abs(FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, 0.5, straight) - EvaluateCubic(straight, 0.5));
   float L = (t1 - t0) * worldLength;
+  float allowed = AllowedScalarDeviation(
+    PieceBudget(ErrorPerLength, 0.0, L, 0.0, r.Acc.Transmittance), L, CurvedSensitivity);
+  int parts = int(min(ceil(sqrt(deviation / allowed)), float(kMaxCurvedParts)));
+  FrontTransmittance = r.Acc.Transmittance;
   if (parts <= 1)
   {
-    float samples[4] = float[4](straight.x, f13, f23, fEnd);
-    FrontTransmittance = r.Acc.Transmittance;
-    CompositeFrontToBack(r.Acc, IntegrateSegment(CubicThroughSamples(samples), L));
+    CompositeFrontToBack(r.Acc, IntegrateSegment(straight, L)); // straight enough
     return;
   }
   float fStart = straight.x;
@@ -458,12 +452,13 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     t1 = tMax;
   }
   vec4 cubic;
-  if (CellIsVisible(cell) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic))
+  float field[8];
+  if (CellIsVisible(cell) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic, field))
   {
 #ifdef HV_ERROR_CONTROL
     if (CellScalars == 0 && !c.Collapsed && CellIsCurved(cell))
     {
-      IntegrateCurvedSegment(r, c, o, d, t0, t1, p0, p1, worldLength, cubic);
+      IntegrateCurvedSegment(r, c, o, d, t0, t1, p0, p1, worldLength, cubic, field);
     }
     else
     {
@@ -637,6 +632,7 @@ void main()
   float tMax = DepthLimit(fragCoord, o, d);
 #ifdef HV_ERROR_CONTROL
   ErrorPerLength = RayErrorPerLength(o, d, worldLength, tMax);
+  ErrorPerOpacity = 0.5 * IntegrationTolerance;
 #endif
   int steps = 0;
   while (steps < StepsPerDispatch && r.Phase != kPhaseDone)

@@ -122,7 +122,8 @@ int TestSegmentIntegration(int, char*[])
   {
     hvn::SegmentIntegrator<double> adaptive;
     adaptive.Method = hvn::IntegrationMethod::AdaptiveLinear;
-    adaptive.ErrorPerLength = tolerance / L;
+    adaptive.ErrorPerLength = 0.5 * tolerance / L;
+    adaptive.ErrorPerOpacity = 0.5 * tolerance;
     const double exactError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), adaptive), truth);
     vtkNew<vtkPartialPreIntegrationTable> psi;
     adaptive.PsiTable = psi->GetTable();
@@ -133,9 +134,10 @@ int TestSegmentIntegration(int, char*[])
     quadrature.EstimateOrder = 2;
     quadrature.EstimateNodes = estimate.Nodes.data();
     quadrature.EstimateWeights = estimate.Weights.data();
-    quadrature.ErrorPerLength = tolerance / L;
+    quadrature.ErrorPerLength = 0.5 * tolerance / L;
+    quadrature.ErrorPerOpacity = 0.5 * tolerance;
     const double quadratureError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), quadrature), truth);
-    // Behind a transmittance of 0.1 the budget is ten times larger, and so may be the error.
+    // Behind a transmittance of 0.1 the length share is ten times larger, and so may be the error.
     quadrature.FrontTransmittance = 0.1;
     const double behindError = MaxError(hvn::IntegrateSegment(c, L, tf->GetView(), quadrature), truth);
     std::cout << "error control, tolerance " << tolerance << ": adaptive exact psi " << exactError << ", psi table "
