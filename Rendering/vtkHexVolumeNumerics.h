@@ -660,7 +660,8 @@ inline T PieceDifference(const PieceResult<T>& a, const PieceResult<T>& b)
  * How much a piece's result moves per unit of scalar error and of world length: in
  * interval `tfi` (kappa, tau linear in s), with tau at most tauMax and kappa at most
  * kappaMax over the piece, a scalar off by at most delta over a length D changes the
- * colour and the transmittance by at most delta D ScalarSensitivity
+ * colour and the transmittance by at most delta D ScalarSensitivity (delta the mean
+ * of the error along the piece, to first order)
  * (docs/error-control.md, section 2).
  */
 template <typename T>
@@ -693,14 +694,16 @@ inline T AllowedScalarDeviation(T budget, T length, T sensitivity)
 
 /**
  * Equal sub-pieces (in lambda) of [la, lb] whose chords stay within `allowed` of the
- * cubic: a chord over a length h is within h^2 max|f''| / 8 of f, and f'' is linear,
- * so its largest magnitude is at an end.
+ * cubic on average: a chord over a length h is off by at most x (h - x) max|f''| / 2 at
+ * x, h^2 max|f''| / 12 on average (the piece's error is, to first order, the integral of
+ * the deviation times the sensitivity), and f'' is linear, so its largest magnitude is
+ * at an end.
  */
 template <typename T>
 inline int ChordSubPieces(const T c[4], T la, T lb, T allowed)
 {
   const T f2 = std::max(std::abs(T(2) * c[2] + T(6) * c[3] * la), std::abs(T(2) * c[2] + T(6) * c[3] * lb));
-  const T n = std::ceil((lb - la) * std::sqrt(f2 / (T(8) * allowed)));
+  const T n = std::ceil((lb - la) * std::sqrt(f2 / (T(12) * allowed)));
   return n > T(1) ? static_cast<int>(std::min(n, T(kMaxControlledSubPieces))) : 1;
 }
 

@@ -125,10 +125,10 @@ public:
 
 namespace
 {
-// The share of the tolerance the integration may spend; a quarter goes to stopping
-// rays early, the rest covers the psi table and float rounding.
-constexpr double kIntegrationShare = 0.5;
-constexpr double kTerminationShare = 0.25;
+// The share of the tolerance the integration may spend; an eighth goes to stopping
+// rays early, the rest covers the psi table and float rounding (docs/error-control.md).
+constexpr double kIntegrationShare = 0.75;
+constexpr double kTerminationShare = 0.125;
 
 // The ScalarSensitivity of each interval of the transfer function (per unit of the
 // mapped scalar): how much a pixel can move per unit of scalar error and length. Steps

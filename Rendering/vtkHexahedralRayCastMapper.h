@@ -88,7 +88,7 @@ public:
    * tolerance along the ray weighted by the transmittance in front; cells whose
    * parametric path is too far from straight for the tolerance (found at upload) are
    * integrated along the true path, mapped back by Newton; and rays stop once their
-   * transmittance is below a quarter of the tolerance (or 1 - EarlyRayTerminationOpacity,
+   * transmittance is below an eighth of the tolerance (or 1 - EarlyRayTerminationOpacity,
    * if smaller). 0 compiles today's fixed rule and whole chords. Changing between two
    * non-zero values recompiles nothing; the curved-cell bits are recomputed.
    */

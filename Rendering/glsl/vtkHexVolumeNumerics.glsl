@@ -619,7 +619,7 @@ float AllowedScalarDeviation(float budget, float len, float sensitivity)
 int ChordSubPieces(vec4 c, float la, float lb, float allowed)
 {
   float f2 = max(abs(2.0 * c.z + 6.0 * c.w * la), abs(2.0 * c.z + 6.0 * c.w * lb));
-  float n = ceil((lb - la) * sqrt(f2 / (8.0 * allowed)));
+  float n = ceil((lb - la) * sqrt(f2 / (12.0 * allowed)));
   return n > 1.0 ? int(min(n, float(kMaxControlledSubPieces))) : 1;
 }
 

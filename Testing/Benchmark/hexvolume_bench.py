@@ -143,7 +143,9 @@ def aim_camera(camera, bounds):
 # ----------------------------------------------------------------------------
 # Methods: each returns (mapper, property, preprocessing seconds, statistics function)
 
-def hexahedral(order=None):
+def hexahedral(order=None, tolerance=None):
+    """The hexahedral mapper: adaptive linear (order None) or quadrature; the mapper's
+    default error tolerance unless `tolerance` is given."""
     def make(grid, array, prop):
         mapper = hexvolume.vtkHexahedralRayCastMapper()
         mapper.SetInputData(grid)
@@ -152,6 +154,8 @@ def hexahedral(order=None):
         else:
             mapper.SetIntegrationMethodToQuadrature()
             mapper.SetQuadratureOrder(order)
+        if tolerance is not None:
+            mapper.SetErrorTolerance(tolerance)
         select(mapper, array)
         return mapper, prop, 0.0, lambda: hexvolume_stats(mapper, mapper.GetUploadedBytesPerCell())
     return make
@@ -566,6 +570,33 @@ def measure_interactive(stage, grid, array, prop, make, frames):
     return row
 
 
+# The tolerance sweep (issue #19): requested error tolerances, 0 being the fixed rule.
+TOLERANCES = (0.0, 1.0 / 16, 1.0 / 64, 1.0 / 255, 1.0 / 512, 1.0 / 1024)
+TOLERANCE_METHODS = (("hex-quadrature-4", 4), ("hex-adaptive", None))
+
+
+def measure_tolerance(stage, grid, array, prop, order, tolerance, frames, reference):
+    """The camera path at one error tolerance (time, achieved error on the first view),
+    then the first view again with the profile switch: (sub-)pieces integrated."""
+    row = measure(stage, grid, array, prop, hexahedral(order, tolerance), frames, reference)
+    camera = stage.renderer.GetActiveCamera()
+    aim_camera(camera, grid.GetBounds())
+    mapper, method_prop, _, _ = hexahedral(order, tolerance)(grid, array, prop)
+    mapper.SetProfile(1)
+    stage.volume.SetMapper(mapper)
+    stage.volume.SetProperty(method_prop)
+    stage.render()
+    row["pieces"] = mapper.GetLastNumberOfIntegratedPieces()
+    row["pieces_per_segment"] = row["pieces"] / max(mapper.GetLastNumberOfCellSegments(), 1)
+    row["curved_cells"] = mapper.GetNumberOfCurvedCells()
+    row["tolerance"] = tolerance
+    row["tolerance_255"] = 255.0 * tolerance
+    row["bound_255"] = 255.0 * tolerance + 1.0 if tolerance > 0 else None
+    mapper.ReleaseGraphicsResources(stage.window)
+    stage.volume.SetMapper(None)
+    return row
+
+
 def look_along_chords(camera, height, tilt):
     """Parallel projection along +y, tilted up by `tilt` degrees, centred on the band at
     half height: chords through the half x < 0 of the sector, some grazing its inner wall."""
@@ -782,6 +813,44 @@ def plot(out, rows):
         fig.savefig(path, dpi=110)
         plt.close(fig)
         files.append(path)
+    sweep = [r for r in rows if r["series"] == "tolerance" and r["tolerance"] > 0]
+    sweep_names = sorted({r["dataset"] for r in sweep}, key=lambda n: [r["dataset"] for r in sweep].index(n))
+    if sweep_names:
+        fig, axes = plt.subplots(2, len(sweep_names), figsize=(4.6 * len(sweep_names), 7.4), squeeze=False)
+        for column, name in enumerate(sweep_names):
+            top, bottom = axes[0][column], axes[1][column]
+            for index, method in enumerate(m for m, _ in TOLERANCE_METHODS):
+                rs = sorted([r for r in sweep if r["dataset"] == name and r["method"] == method],
+                            key=lambda r: r["tolerance"])
+                if not rs:
+                    continue
+                colour = "C%d" % index
+                xs = [r["tolerance_255"] for r in rs]
+                top.plot(xs, [max(r["max_error"], 0.1) for r in rs], "o-", color=colour, label=method + " max")
+                top.plot(xs, [max(r["rmse"], 0.01) for r in rs], "s:", color=colour, label=method + " RMSE")
+                bottom.plot(xs, [r["median_frame_s"] for r in rs], "o-", color=colour, label=method)
+                fixed = [r for r in rows if r["series"] == "tolerance" and r["dataset"] == name
+                         and r["method"] == method and r["tolerance"] == 0]
+                if fixed:
+                    bottom.axhline(fixed[0]["median_frame_s"], color=colour, linestyle="--", linewidth=0.8,
+                                   label=method + ", tolerance 0")
+            xs = sorted({r["tolerance_255"] for r in sweep if r["dataset"] == name})
+            top.plot(xs, [x + 1.0 for x in xs], "k--", linewidth=0.8, label="requested + 1/255 (8-bit)")
+            for ax in (top, bottom):
+                ax.set_xscale("log")
+                ax.set_xlabel("requested tolerance (/255)")
+                ax.grid(True, which="both", linewidth=0.3)
+                ax.legend(fontsize=6)
+            top.set_yscale("log")
+            top.set_ylabel("achieved error vs reference (/255)")
+            bottom.set_ylabel("median time per frame (s)")
+            size = [r for r in sweep if r["dataset"] == name][0]["size"]
+            top.set_title("%s, %dx%d" % (name, size, size))
+        fig.tight_layout()
+        path = os.path.join(out, "tolerance_sweep.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        files.append(path)
     for series, key, xlabel in (("cells", "cells", "cells"), ("image", "size", "image size (pixels per side)")):
         subset = [r for r in rows if r["series"] == "scaling-" + series]
         if not subset:
@@ -877,6 +946,29 @@ def targets(rows, tables):
                      "%.3f/255 of theirs (target <= 0.05: %s), time per frame %.2f-%.2fx theirs (same run)."
                      % (cli[0]["dataset"], ", ".join(r["method"] for r in cli), worst, verdict(worst <= 0.05),
                         min(ratios), max(ratios)))
+    sweep = [r for r in rows if r["series"] == "tolerance"]
+    controlled = [r for r in sweep if r["tolerance"] > 0]
+    if controlled:
+        worst = max(controlled, key=lambda r: r["max_error"] - r["bound_255"])
+        lines.append("- tolerance sweep: achieved max error within tolerance + 1/255 in every row (%d rows; worst "
+                     "%s %s at %.3g/255: max %.0f/255): %s."
+                     % (len(controlled), worst["dataset"], worst["method"], worst["tolerance_255"],
+                        worst["max_error"], verdict(all(r["max_error"] <= r["bound_255"] for r in controlled))))
+        for dataset in sorted({r["dataset"] for r in controlled}):
+            for method, _ in TOLERANCE_METHODS:
+                pick = {round(r["tolerance"] * 1024): r for r in sweep if r["dataset"] == dataset
+                        and r["method"] == method}
+                loose, tight, fixed, default = pick.get(64), pick.get(1), pick.get(0), pick.get(2)
+                if not (loose and tight):
+                    continue
+                lines.append("- %s %s: from 1/1024 to 1/16, pieces %d -> %d and time per frame %.3f -> %.3f s "
+                             "(looser costs less: %s)"
+                             % (dataset, method, tight["pieces"], loose["pieces"], tight["median_frame_s"],
+                                loose["median_frame_s"], verdict(loose["pieces"] < tight["pieces"]
+                                                                 and loose["median_frame_s"] < tight["median_frame_s"]))
+                             + ("; the default 1/512 takes %.2fx the time of tolerance 0 (%d of %d cells curved)."
+                                % (default["median_frame_s"] / fixed["median_frame_s"], default["curved_cells"],
+                                   default["cells"]) if fixed and default else "."))
     if tables:
         lines.append("- 3D pre-integration table, %d entries: full build %.2f s (target < 1 s: %s), after a "
                      "transfer-function edit %.2f s (%d entries recomputed); psi table %dx%d: %.2f s."
@@ -925,7 +1017,8 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                           ("cli-match", "hexvolume-render's VTK-mapper methods against the rows above"),
                           ("scaling-cells", "Scaling with cells"), ("scaling-image", "Scaling with image size"),
                           ("profile", "Profile: where a frame's time goes"),
-                          ("long-rays", "Long rays: the 10^6- and 2*10^6-cell meshes along their long direction")):
+                          ("long-rays", "Long rays: the 10^6- and 2*10^6-cell meshes along their long direction"),
+                          ("tolerance", "Tolerance sweep: time per frame against achieved error")):
         subset = [r for r in rows if r["series"] == series]
         if not subset:
             continue
@@ -965,6 +1058,14 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                     "time of the second frame.", ""]
             cols = ["dataset", "cells", "method", "size", "view", "first_frame_s", "median_frame_s", "lost_rays",
                     "step_limit_hits", "rescued_steps", "truncated_pixels", "cell_segments", "segments_per_pixel", "errors"]
+        elif series == "tolerance":
+            out += ["vtkHexahedralRayCastMapper::SetErrorTolerance (docs/error-control.md): tolerance_255 is the "
+                    "requested error per pixel and channel (/255; 0: the fixed rule and whole chords), bound_255 "
+                    "what the 8-bit comparison may show (requested + 1/255 of rounding); pieces: (sub-)pieces "
+                    "integrated in the first view (profile switch), curved_cells: cells marked for the true "
+                    "parametric path.", ""]
+            cols = ["dataset", "cells", "method", "size", "tolerance_255", "median_frame_s", "rmse", "max_error",
+                    "bound_255", "pieces", "pieces_per_segment", "curved_cells", "errors"]
         elif series != "accuracy":
             cols = ["dataset", "cells", "method", "size", "first_frame_s", "median_frame_s", "cell_segments",
                     "bytes_total", "rss_mib", "errors"]
@@ -1005,9 +1106,9 @@ def main():
     parser.add_argument("--size", type=int, help="image size for the accuracy series (default 512; quick 256)")
     parser.add_argument("--methods", help="comma-separated subset of method names")
     parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
-    parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling,long-rays",
-                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays,profile,"
-                             "interactive (default: all but profile and interactive)")
+    parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling,long-rays,tolerance",
+                        help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays,tolerance,"
+                             "profile,interactive (default: all but profile and interactive)")
     parser.add_argument("--profile", action="store_true",
                         help="add the profile series: per-pass GPU times and work counters of the mesh methods "
                              "(%s unless --methods chooses; smoke: always)" % ", ".join(PROFILE_METHODS))
@@ -1046,12 +1147,14 @@ def main():
     os.makedirs(args.output, exist_ok=True)
 
     series = set(args.series.split(","))
-    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays", "profile", "interactive"}
+    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays", "tolerance", "profile",
+                        "interactive"}
     if unknown:
         sys.exit("hexvolume_bench: unknown series: " + ", ".join(sorted(unknown)))
     if args.profile or args.smoke:
         series.add("profile")
     profile_names = names if "profile" in series else []
+    tolerance_names = names if "tolerance" in series else []
     profiled = [m for m in chosen if is_mesh_row(m[0]) and (args.methods or m[0] in PROFILE_METHODS)]
     if "accuracy" not in series:
         names = []
@@ -1066,6 +1169,7 @@ def main():
 
     stage = Stage(size)
     rows = []
+    references = {}  # the accuracy series' reference images, by dataset (the tolerance sweep's too)
     tables = None
     started = time.perf_counter()
     if run_match:
@@ -1082,6 +1186,7 @@ def main():
         camera = stage.renderer.GetActiveCamera()
         aim_camera(camera, grid.GetBounds())
         reference, reference_time = reference_image(grid, array, prop, camera, size, 1e-5)
+        references[name] = reference
         print("%s: %d cells, reference %dx%d in %.2f s" % (name, grid.GetNumberOfCells(), size, size, reference_time),
               flush=True)
         if tables is None:
@@ -1106,6 +1211,26 @@ def main():
                       method, name, row["boundary_s"], row["resolve_s"], row["composite_s"], row["dispatches"],
                       fmt(row["segments_per_pixel"], 1) or "-", fmt(row["pieces_per_segment"], 2) or "-",
                       fmt(row["patch_tests_per_segment"], 1) or "-"), flush=True)
+
+    tolerance_methods = [(m, order) for m, order in TOLERANCE_METHODS if keep is None or m in keep]
+    for name, grid, array in datasets(args.data, tolerance_names):
+        # Same size, view and optical model as the accuracy series, one dataset at a time.
+        prop = volume_property(grid, array)
+        reference = references.get(name)
+        if reference is None:
+            camera = stage.renderer.GetActiveCamera()
+            aim_camera(camera, grid.GetBounds())
+            reference, _ = reference_image(grid, array, prop, camera, size, 1e-5)
+        for method, order in tolerance_methods:
+            for tolerance in (TOLERANCES if not args.smoke else (0.0, 1.0 / 16, 1.0 / 512, 1.0 / 1024)):
+                row = measure_tolerance(stage, grid, array, prop, order, tolerance, frames, reference)
+                row.update({"series": "tolerance", "dataset": name, "cells": grid.GetNumberOfCells(),
+                            "method": method, "family": "HexVolume", "size": size})
+                rows.append(row)
+                print("  tolerance %-16s %s %7.3g/255: median %7.3f s  max %4.0f  RMSE %6.3f /255  %d pieces  "
+                      "%d curved cells" % (method, name, row["tolerance_255"], row["median_frame_s"],
+                                           row["max_error"], row["rmse"], row["pieces"], row["curved_cells"]),
+                      flush=True)
 
     if "cli-match" in series and not args.smoke:
         for name, grid, array in datasets(args.data, [n for n in names if n == args.cli_dataset]):
