@@ -9,6 +9,16 @@
  * file, unknown extension, unreadable or cell-less file) are reported with
  * vtkErrorMacro and fail the request.
  *
+ * Corrupt files are refused before their numbers are trusted: a netCDF (Exodus) header
+ * whose counts or variables do not fit in the file, XML pieces that do not cover the
+ * whole extent, and, in what the VTK reader made, cells that name points the grid does
+ * not have, offsets out of order, cell sizes wrong for their type, broken polyhedron
+ * faces, structured grids with fewer points than their extent and arrays with fewer
+ * values than points or cells. A VTK reader that reported an error fails the request
+ * at once (its output is not merged). What VTK's readers may still do on a corrupt
+ * file (crash, in the Exodus stack) is left to the application: hexvolume-render reads
+ * in a child process.
+ *
  * The XML readers it uses parse without expat's "reparse deferral": Debian 12's
  * security updates of expat (2.5.0-1+deb12u2 and later) make VTK 9.2's stock XML
  * readers fail on files with appended data ("junk after document element"); VTK 9.3

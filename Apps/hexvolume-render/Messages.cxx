@@ -5,9 +5,75 @@
 #include <algorithm>
 #include <iostream>
 
+namespace
+{
+// The line as it may be printed: messages quote names and keywords from the file, and a
+// corrupt file's bytes would break it (a carriage return, a form feed, U+2028) or the
+// terminal. Control characters, the C1 and line/paragraph separators and bytes that are
+// not UTF-8 become \xNN; other UTF-8 (a path's accents) is kept.
+std::string Printable(const std::string& text)
+{
+  std::string out;
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  auto escape = [&out](unsigned char c) {
+    const char* hex = "0123456789abcdef";
+    out += "\\x";
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  };
+  for (std::size_t i = 0; i < n;)
+  {
+    const unsigned char c = s[i];
+    if (c < 0x80)
+    {
+      if (c < 0x20 || c == 0x7f)
+      {
+        escape(c);
+      }
+      else
+      {
+        out += static_cast<char>(c);
+      }
+      ++i;
+      continue;
+    }
+    // The length of a well-formed UTF-8 sequence starting here, 0 if there is none.
+    const std::size_t length = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    bool ok = length > 0 && i + length <= n;
+    for (std::size_t k = 1; ok && k < length; ++k)
+    {
+      ok = (s[i + k] & 0xc0) == 0x80;
+    }
+    if (ok && length == 3)
+    {
+      // No overlong forms, no surrogates.
+      ok = !(c == 0xe0 && s[i + 1] < 0xa0) && !(c == 0xed && s[i + 1] >= 0xa0);
+    }
+    if (ok && length == 4)
+    {
+      ok = !(c == 0xf0 && s[i + 1] < 0x90) && !(c == 0xf4 && s[i + 1] >= 0x90);
+    }
+    // C1 controls (U+0080..U+009F, NEL among them) and U+2028, U+2029 break lines too.
+    const bool separator = ok &&
+      ((length == 2 && c == 0xc2 && s[i + 1] < 0xa0) ||
+        (length == 3 && c == 0xe2 && s[i + 1] == 0x80 && (s[i + 2] == 0xa8 || s[i + 2] == 0xa9)));
+    if (!ok || separator)
+    {
+      escape(c);
+      ++i;
+      continue;
+    }
+    out.append(text, i, length);
+    i += length;
+  }
+  return out;
+}
+}
+
 void hexvolume::PrintLine(const std::string& text)
 {
-  std::cerr << "hexvolume-render: " << text << "\n";
+  std::cerr << "hexvolume-render: " << Printable(text) << "\n";
 }
 
 vtkStandardNewMacro(vtkHexVolumeRenderOutputWindow);
@@ -76,6 +142,20 @@ void vtkHexVolumeRenderOutputWindow::FlushWarnings()
   }
   this->Messages.erase(
     std::remove_if(this->Messages.begin(), this->Messages.end(), isWarning), this->Messages.end());
+}
+
+std::vector<vtkHexVolumeRenderOutputWindow::Message> vtkHexVolumeRenderOutputWindow::TakeMessages()
+{
+  std::lock_guard<std::mutex> guard(this->Lock);
+  std::vector<Message> taken;
+  taken.swap(this->Messages);
+  return taken;
+}
+
+void vtkHexVolumeRenderOutputWindow::Record(const Message& message)
+{
+  std::lock_guard<std::mutex> guard(this->Lock);
+  this->Messages.push_back(message);
 }
 
 std::string vtkHexVolumeRenderOutputWindow::OneLine(const char* text)

@@ -75,6 +75,13 @@ public:
   /// Print the warnings held back, one line each, and forget them.
   void FlushWarnings();
 
+  ///@{
+  /// Everything recorded, taken away / recorded as if VTK had reported it: how the
+  /// messages of a reader run in a child process reach the parent's window.
+  std::vector<Message> TakeMessages();
+  void Record(const Message& message);
+  ///@}
+
 protected:
   vtkHexVolumeRenderOutputWindow() = default;
   ~vtkHexVolumeRenderOutputWindow() override = default;

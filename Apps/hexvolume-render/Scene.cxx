@@ -1,5 +1,6 @@
 #include "Scene.h"
 
+#include "IsolatedRead.h"
 #include "Messages.h"
 #include "Options.h"
 
@@ -63,24 +64,9 @@ private:
   int Saved = -1;
 };
 
-vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(
-  const std::string& path, const int resolution[3], vtkHexVolumeRenderOutputWindow* messages)
+/// Throws InputError for a bad file.
+vtkSmartPointer<vtkUnstructuredGrid> ReadMeshFile(const std::string& path, vtkHexVolumeRenderOutputWindow* messages)
 {
-  const bool refined = resolution[0] > 0;
-  if (path.empty())
-  {
-    vtkNew<vtkHexahedralTestMeshSource> source;
-    if (refined)
-    {
-      source->SetResolution(resolution[0], resolution[1], resolution[2]);
-    }
-    source->Update();
-    return source->GetOutput();
-  }
-  if (refined)
-  {
-    throw InputError("--resolution applies to the built-in mesh only, not to '" + path + "'");
-  }
   vtkNew<vtkHexahedralMeshReader> reader;
   reader->SetFileName(path.c_str());
   {
@@ -112,6 +98,27 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(
   }
   throw InputError(
     "cannot read '" + path + "': " + (error.empty() ? std::string("no cells in the file") : error));
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> LoadMesh(
+  const std::string& path, const int resolution[3], vtkHexVolumeRenderOutputWindow* messages)
+{
+  const bool refined = resolution[0] > 0;
+  if (path.empty())
+  {
+    vtkNew<vtkHexahedralTestMeshSource> source;
+    if (refined)
+    {
+      source->SetResolution(resolution[0], resolution[1], resolution[2]);
+    }
+    source->Update();
+    return source->GetOutput();
+  }
+  if (refined)
+  {
+    throw InputError("--resolution applies to the built-in mesh only, not to '" + path + "'");
+  }
+  return hexvolume::ReadInChildProcess(path, [&]() { return ReadMeshFile(path, messages); }, messages);
 }
 
 /// The scalar array: by name (point data, then cell data) or the active scalars.
