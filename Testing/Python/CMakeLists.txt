@@ -13,6 +13,25 @@ foreach (test IN ITEMS TestPythonPipeline TestCommandLine TestReferenceRealData 
     ENVIRONMENT "${_hv_python_env}" LABELS "HexVolume;python" TIMEOUT 600)
 endforeach ()
 
+# Corrupt files through the CLI (mutants of the shipped datasets, exit 0 or 2 with one
+# line, never a signal). Tiny renders with the default method, so it needs the window.
+add_test(NAME "HexVolume::Python::TestReaderFuzz"
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestReaderFuzz.py")
+set_tests_properties("HexVolume::Python::TestReaderFuzz" PROPERTIES
+  ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=60" LABELS "HexVolume;python;window" TIMEOUT 600)
+# In the sanitized tree (scripts/test --sanitize runs the tests labelled cxx and not
+# window), the same mutants' first third with the CPU reference method: what runs is
+# the CLI's C++ (the readers, our checks, the mesh), which needs no window. A signal
+# lets the child die as it would unsanitized (handle_segv=0: a reader's crash is an
+# outcome the CLI handles); any report the sanitizers write is a failure.
+if (CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  add_test(NAME "HexVolume::ReaderFuzzSanitized"
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestReaderFuzz.py")
+  set_tests_properties("HexVolume::ReaderFuzzSanitized" PROPERTIES
+    ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=20;HEXVOLUME_FUZZ_METHOD=reference;HEXVOLUME_FUZZ_SANITIZER_LOGS=1"
+    LABELS "HexVolume;cxx" TIMEOUT 900)
+endif ()
+
 # The benchmark's smoke mode (seconds): every stage runs and writes its outputs; the
 # real runs are scripts/bench (--quick, or the full run), never timed tests.
 add_test(NAME "HexVolume::BenchmarkSmoke"
