@@ -153,11 +153,23 @@ mutators = [flip_bytes, flip_bytes, truncate, edit_text_number, edit_text_number
 def sanitizer_environment(logs):
     env = dict(os.environ)
     env["ASAN_OPTIONS"] = ":".join(filter(None, [
+        # The unsanitized CLI gives its reading process a 4 GiB address-space budget,
+        # which ASan's shadow memory rules out: its allocator's limit stands in for it.
+        # malloc past it returns null as it would there; operator new cannot, so ASan
+        # reports and aborts instead of throwing: such a report is the budget at work,
+        # not a memory error (see allocator_limit below).
         os.environ.get("ASAN_OPTIONS", ""), "handle_segv=0", "handle_sigbus=0", "handle_sigfpe=0",
+        "allocator_may_return_null=1", "max_allocation_size_mb=4096",
         "log_path=" + os.path.join(logs, "asan")]))
     env["UBSAN_OPTIONS"] = ":".join(filter(None, [
         os.environ.get("UBSAN_OPTIONS", ""), "log_path=" + os.path.join(logs, "ubsan")]))
     return env
+
+
+def allocator_limit(report):
+    """An ASan report that is only an allocation past the limit set above."""
+    errors = [l for l in report.splitlines() if "ERROR: AddressSanitizer" in l]
+    return len(errors) == 1 and ("exceeds maximum supported size" in errors[0] or "allocator is out of memory" in errors[0])
 
 
 def run(path, png):
@@ -181,7 +193,10 @@ def run(path, png):
     if sanitizer_logs:
         for name in sorted(os.listdir(logs)):
             with open(os.path.join(logs, name), errors="replace") as f:
-                report = [l for l in f.read().splitlines() if l.strip()]
+                text = f.read()
+            if allocator_limit(text) and rc == 2:
+                continue
+            report = [l for l in text.splitlines() if l.strip()]
             rc, stderr = "report", "%s: %s" % (name, " | ".join(report[:12]))
             break
         shutil.rmtree(logs)
