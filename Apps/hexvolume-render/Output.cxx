@@ -107,7 +107,8 @@ void hexvolume::PrintReport(
     {
       PrintProfileJson(os, result.Profile);
     }
-    os << ", \"renderer\": " << JsonString(result.Renderer) << ", \"output\": " << JsonString(o.Output) << "}\n";
+    os << ", \"gl_errors\": " << JsonString(result.GLErrors) << ", \"renderer\": " << JsonString(result.Renderer)
+       << ", \"output\": " << JsonString(o.Output) << "}\n";
   }
   else
   {

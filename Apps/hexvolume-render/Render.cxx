@@ -22,8 +22,10 @@
 #include "vtkTimerLog.h"
 #include "vtkVolume.h"
 #include "vtkWindowToImageFilter.h"
+#include "vtk_glew.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -136,6 +138,57 @@ vtkSmartPointer<vtkImageData> GrabFrame(vtkRenderWindow* window)
   return frame;
 }
 
+std::string GLErrorName(GLenum e)
+{
+  const char* name = "unknown";
+  switch (e)
+  {
+    case GL_INVALID_ENUM:
+      name = "GL_INVALID_ENUM";
+      break;
+    case GL_INVALID_VALUE:
+      name = "GL_INVALID_VALUE";
+      break;
+    case GL_INVALID_OPERATION:
+      name = "GL_INVALID_OPERATION";
+      break;
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      name = "GL_INVALID_FRAMEBUFFER_OPERATION";
+      break;
+    case GL_OUT_OF_MEMORY:
+      name = "GL_OUT_OF_MEMORY";
+      break;
+    case GL_STACK_OVERFLOW:
+      name = "GL_STACK_OVERFLOW";
+      break;
+    case GL_STACK_UNDERFLOW:
+      name = "GL_STACK_UNDERFLOW";
+      break;
+  }
+  char code[16];
+  std::snprintf(code, sizeof(code), "0x%04x", static_cast<unsigned>(e));
+  return std::string(name) + " (" + code + ")";
+}
+
+// The OpenGL errors raised since the last call, named, "" if none. The mappers'
+// own checks are compiled out of release builds, so the program asks after its frames.
+std::string TakeGLErrors(vtkRenderWindow* window, const char* when)
+{
+  window->MakeCurrent();
+  std::string errors;
+  // A context that is lost reports forever; a few say enough.
+  for (int i = 0; i < 8; ++i)
+  {
+    const GLenum e = glGetError();
+    if (e == GL_NO_ERROR)
+    {
+      break;
+    }
+    errors += (errors.empty() ? "" : ", ") + GLErrorName(e);
+  }
+  return errors.empty() ? errors : errors + " after " + when;
+}
+
 // "OpenGL renderer string: ..." of the window's capabilities.
 std::string RendererString(vtkRenderWindow* window)
 {
@@ -214,6 +267,7 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
     return result;
   }
   result.Frame = GrabFrame(window);
+  result.GLErrors = TakeGLErrors(window, "the first frame");
   result.Renderer = RendererString(window);
   std::vector<double> times;
   ProfileFrames profile;
@@ -242,6 +296,10 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
     {
       profile.Add(mesh);
     }
+  }
+  if (result.GLErrors.empty())
+  {
+    result.GLErrors = TakeGLErrors(window, "the timed frames");
   }
   result.Frames = o.Frames;
   result.TimePerFrame = Median(times);

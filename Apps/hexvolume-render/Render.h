@@ -49,6 +49,7 @@ struct RenderResult
   double MaximumError = 0.0;
   ProfileResult Profile;       // --profile
   int ImageSampleDistance = 1; // of the last timed frame (mesh methods; 1 otherwise)
+  std::string GLErrors;        // OpenGL errors after the frames, named; "" if none
 };
 
 /**

@@ -2,7 +2,7 @@
 // with one of HexVolume's methods, and report how long it took.
 //
 // Exit status: 0 on success, 2 on bad arguments or input (one line on stderr),
-// 1 when rendering itself failed.
+// 1 when rendering itself failed (an OpenGL error included: the image is written).
 
 #include "Messages.h"
 #include "Options.h"
@@ -42,6 +42,12 @@ int main(int argc, char* argv[])
     const hexvolume::RenderResult result = hexvolume::Render(scene, options, messages);
     hexvolume::WritePNG(result, options, messages);
     hexvolume::PrintReport(std::cout, result, scene, options);
+    if (!result.GLErrors.empty())
+    {
+      // The image is written, but a renderer that raised an OpenGL error failed.
+      hexvolume::PrintLine("OpenGL error: " + result.GLErrors);
+      return hexvolume::ExitRenderFailed;
+    }
     return hexvolume::ExitSuccess;
   }
   catch (const hexvolume::InputError& e)

@@ -6,11 +6,16 @@ Loads the plugin, opens the scene's file, shows it as "Hexahedral Volume" with t
 scene's transfer function and camera, and for each METHOD (0..5, the HexVolumeMethod
 values) saves OUTPUT_PREFIX<METHOD>.png. Then moves the camera in a loop and reports,
 as one JSON line on stdout (prefix "SCENE "), the mapper's upload counters before and
-after and the cells this rank's mapper received."""
+after and the cells this rank's mapper received. Exits with status 1 on an OpenGL
+error after any render (GLErrors.py)."""
 import json
+import os
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+import GLErrors  # noqa: E402
 
 plugin, scene_file, prefix = sys.argv[1:4]
 methods = [int(m) for m in sys.argv[4:]]
@@ -63,6 +68,7 @@ def information(name):
 for method in methods:
     display.HexVolumeMethod = method
     Render(view)
+    GLErrors.check(view, "rendering method %d" % method)
     SaveScreenshot("%s%d.png" % (prefix, method), view, ImageResolution=[scene["size"], scene["size"]],
                    TransparentBackground=0)
 
@@ -77,6 +83,7 @@ before = counters()
 for _ in range(6):
     camera.Azimuth(15.0)
     Render(view)
+    GLErrors.check(view, "a camera move")
 after = counters()
 print("SCENE " + json.dumps({"counters_before": before, "counters_after": after,
                              "local_cells": information("HexVolumeRenderedCells"),

@@ -3,9 +3,11 @@
 Run by /usr/bin/python3 with the VTK tree's `hexvolume` package on PYTHONPATH:
   python3 TestHexahedralVolumeRepresentation.py PVBATCH PLUGIN BASELINE
 1. pvbatch renders ../shared/data/disk_out_ref/disk_out_ref.ex2 with every method of the
-   representation: each image shows the mesh, and pvbatch reports no error.
+   representation: each image shows the mesh, and pvbatch reports no error (an OpenGL
+   error after any of its renders included: HexahedralVolumeScene.py asks).
 2. The quadrature image matches the same view rendered by vtkHexVolumeMapper in a VTK
-   render window (within 2/255 RMSE) and the baseline image (within 2/255 RMSE).
+   render window (within 2/255 RMSE, no OpenGL error) and the baseline image (within
+   2/255 RMSE).
 3. Moving the camera in a script loop re-renders without re-uploading anything.
 4. mpirun -np 2 pvbatch: the data is split across the ranks (ordered compositing) and
    the image matches the serial one within 2/255 RMSE."""
@@ -20,6 +22,8 @@ import numpy as np
 import vtk  # noqa: F401
 from vtkmodules.util.numpy_support import vtk_to_numpy
 import hexvolume
+
+import GLErrors  # this folder's (the script's own folder is on sys.path)
 
 pvbatch, plugin, baseline = sys.argv[1:4]
 data = os.environ["HEXVOLUME_DATA_DIR"]
@@ -146,6 +150,8 @@ window.SetMultiSamples(0)
 window.SetSize(scene["size"], scene["size"])
 window.AddRenderer(renderer)
 window.Render()
+gl_errors = GLErrors.errors(window)
+check(not gl_errors, "no OpenGL error after the VTK-only render (%s)" % (", ".join(gl_errors) or "none"))
 grab = vtk.vtkWindowToImageFilter()
 grab.SetInput(window)
 grab.SetInputBufferTypeToRGB()

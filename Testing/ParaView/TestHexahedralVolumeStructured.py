@@ -4,7 +4,8 @@
 Interaction: ParaView's interactive renders (the view allots 1/5 s for the frame) are
 cast at a coarser pixel spacing and the still render after them at one ray per pixel;
 with "Coarser While Interacting" off, interactive renders are full resolution too
-(the HexVolumeImageSampleDistance information property)."""
+(the HexVolumeImageSampleDistance information property). No render raises an OpenGL
+error (GLErrors.py)."""
 import os
 import sys
 import tempfile
@@ -13,6 +14,9 @@ import time
 from paraview.simple import *  # noqa: F401,F403
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOImage import vtkPNGReader
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+import GLErrors  # noqa: E402
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
 reader = XMLStructuredGridReader(  # noqa: F405
@@ -31,6 +35,7 @@ if "Hexahedral Volume" not in types:
 display.SetRepresentationType("Hexahedral Volume")
 ColorBy(display, ("POINTS", "Density"))  # noqa: F405
 Render(view)  # noqa: F405
+GLErrors.check(view, "the first render")
 display.SMProxy.UpdatePropertyInformation()
 cells = display.SMProxy.GetProperty("HexVolumeRenderedCells").GetElement(0)
 with tempfile.TemporaryDirectory() as tmp:
@@ -57,6 +62,7 @@ def spacing():
 def interactive_render():
     view.GetActiveCamera().Azimuth(10.0)
     view.SMProxy.InteractiveRender()
+    GLErrors.check(view, "an interactive render")
 
 
 start = time.time()
@@ -67,6 +73,7 @@ interactive_render()
 interactive = spacing()
 Render(view)  # noqa: F405
 after = spacing()
+GLErrors.check(view, "the still renders")
 display.HexVolumeAutoAdjustSampleDistances = 0
 interactive_render()
 off = spacing()

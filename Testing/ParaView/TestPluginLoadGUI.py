@@ -9,10 +9,12 @@ with a fixed camera and transfer function, and check what the view drew:
    HexahedralVolumeScene.py with the same JSON scene): RMSE at most 1/255, max 8/255.
 What happened is written to $HEXVOLUME_GUI_RESULT (the ctest wrapper,
 TestPluginLoadGUI.cmake, checks that file; "OK" on a line of its own when every check
-passed) and the GUI quits. The images stay in $HEXVOLUME_GUI_OUTPUT."""
+passed) and the GUI quits. The images stay in $HEXVOLUME_GUI_OUTPUT. No render
+raises an OpenGL error (GLErrors.py, asked after each)."""
 import json
 import os
 import subprocess
+import sys
 import time
 import traceback
 
@@ -35,6 +37,13 @@ try:
     from paraview.simple import *  # noqa: F401,F403
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkIOImage import vtkPNGReader
+
+    sys.path.insert(0, os.path.dirname(os.environ["HEXVOLUME_SCENE_SCRIPT"]))
+    import GLErrors
+
+    def check_gl(when):
+        found = GLErrors.errors(GLErrors.window_of(view))
+        check(not found, "no OpenGL error after %s (%s)" % (when, ", ".join(found) or "none"))
 
     def read_png(path):
         reader = vtkPNGReader()
@@ -105,6 +114,7 @@ try:
     camera.SetViewUp(scene["camera_view_up"])
     camera.SetViewAngle(scene["camera_view_angle"])
     Render(view)
+    check_gl("the first render")
     volume_png = os.path.join(out, "gui-volume.png")
     SaveScreenshot(volume_png, view, ImageResolution=[size, size], TransparentBackground=0)
 
@@ -122,6 +132,7 @@ try:
     interactive = spacing()
     Render(view)
     after = spacing()
+    check_gl("the interactive and still renders")
     coarser = interactive > 1 if still_seconds > 0.2 else interactive >= 1
     check(still == 1 and coarser and after == 1,
           "pixel spacing: still %d, interactive %d, still after it %d (a still frame took %.3f s)"
@@ -135,6 +146,7 @@ try:
     display.Ambient = 1.0
     display.Diffuse = 0.0
     Render(view)
+    check_gl("the surface render")
     surface_png = os.path.join(out, "gui-surface.png")
     SaveScreenshot(surface_png, view, ImageResolution=[size, size], TransparentBackground=0)
 
