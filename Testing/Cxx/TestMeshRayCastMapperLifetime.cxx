@@ -7,10 +7,15 @@
 //   draws the same image;
 // - a window that releases its graphics resources while the mappers still hold GL
 //   objects (what Finalize and a remap do first) releases theirs through the callback;
-//   the window deleted before its mappers leaves them safe to delete.
-// One window for the whole test, never reconnected: several X connections in one
+//   the window deleted before its mappers leaves them safe to delete;
+// - a window finalised while the mapper lives, its renderer moved to a new window
+//   object: the next frame raises no GL error, uploads everything into the new context
+//   and draws the first window's image.
+// The checks above share one window, never reconnected: several X connections in one
 // process are fragile under Xvfb ("bad X server connection"), and VTK 9.2's window
 // does not draw again after its own ReleaseGraphicsResources without a new connection.
+// So the finalised window is never drawn again: the second frame gets a new window
+// object (what an application that closes a view and opens another does).
 #include "HexVolumeMapperTestUtilities.h"
 
 #include "vtkHexahedraToTetrahedra.h"
@@ -121,6 +126,57 @@ int CheckWindowFirst(vtkSmartPointer<vtkRenderWindow>& window, vtkUnstructuredGr
   std::cout << "a window released and deleted before its mappers: fine\n";
   return EXIT_SUCCESS;
 }
+
+// The window finalised under the living mapper, the scene moved to a new window.
+int CheckNewWindow(vtkUnstructuredGrid* mesh, vtkMeshRayCastMapper* mapper)
+{
+  double bounds[6], range[2];
+  mesh->GetBounds(bounds);
+  mesh->GetPointData()->GetScalars()->GetRange(range);
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkVolumeProperty> property;
+  hvtest::CoolToWarm(property, range[0], range[1], 0.1);
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  renderer->AddVolume(volume);
+  hvtest::AimCamera(renderer->GetActiveCamera(), bounds, 30.0, 25.0);
+  mapper->SetInputData(mesh);
+
+  auto first = vtkSmartPointer<vtkRenderWindow>::New();
+  first->SetSize(48, 48);
+  first->AddRenderer(renderer);
+  first->Render();
+  hvtest::ExitOnGLError(first, "the first window's frame");
+  vtkSmartPointer<vtkImageData> before = hvtest::GrabRGB(first);
+  const int geometryUploads = mapper->GetGeometryUploadCount();
+  first->Finalize();
+  std::cout << mapper->GetClassName() << ", after the window's Finalize: " << mapper->GetNumberOfShaderVariants()
+            << " shader variants\n";
+  HV_CHECK(mapper->GetNumberOfShaderVariants() == 0, "Finalize left the mapper its programs");
+  first->RemoveRenderer(renderer);
+  first = nullptr;
+
+  vtkNew<vtkRenderWindow> second;
+  second->SetSize(48, 48);
+  second->AddRenderer(renderer);
+  second->Render();
+  hvtest::ExitOnGLError(second, "the new window's frame");
+  vtkSmartPointer<vtkImageData> after = hvtest::GrabRGB(second);
+  const hvtest::ImageErrors e = hvtest::Compare8Bit(after, before);
+  std::cout << mapper->GetClassName() << ", the new window's frame against the first window's: RMSE " << e.RMSE
+            << "/255, max " << e.Maximum << "/255; lit pixels " << hvtest::LitPixels(before) << " and "
+            << hvtest::LitPixels(after) << "; geometry uploads " << geometryUploads << " then "
+            << mapper->GetGeometryUploadCount() << "\n";
+  HV_CHECK(mapper->GetNumberOfShaderVariants() == 1, "the new window's frame did not link its program");
+  HV_CHECK(mapper->GetGeometryUploadCount() == geometryUploads + 1, "the mesh was not uploaded to the new context");
+  HV_CHECK(hvtest::LitPixels(before) > 100 && hvtest::LitPixels(after) > 100, "nothing drawn in one of the windows");
+  // The same program on the same driver: the same pixels (a bound of one level leaves
+  // room for a driver that rounds differently in a new context, and no more).
+  HV_CHECK(e.Maximum <= 1.0 && e.NonFinite == 0, "the new window's frame differs by " << e.Maximum << "/255");
+  second->RemoveRenderer(renderer);
+  return EXIT_SUCCESS;
+}
 }
 
 int TestMeshRayCastMapperLifetime(int, char*[])
@@ -143,5 +199,11 @@ int TestMeshRayCastMapperLifetime(int, char*[])
     HV_RUN(CheckLifetime(window, split->GetOutput(), tet, nullptr));
   }
   HV_RUN(CheckWindowFirst(window, mesh, split->GetOutput()));
+  {
+    vtkNew<vtkHexahedralRayCastMapper> hex;
+    HV_RUN(CheckNewWindow(mesh, hex));
+    vtkNew<vtkTetrahedralRayCastMapper> tet;
+    HV_RUN(CheckNewWindow(split->GetOutput(), tet));
+  }
   return EXIT_SUCCESS;
 }
