@@ -87,7 +87,8 @@ public:
   ///@{
   /**
    * For the hexahedral methods: the absolute error allowed per pixel and channel of the
-   * premultiplied RGBA image, 0..0.1 (default 1/512; 0: the fixed rule and whole chords).
+   * premultiplied RGBA image, 0..0.1 (default 0: the fixed rule and whole chords; 1/512
+   * is half an 8-bit step).
    * See vtkHexahedralRayCastMapper::SetErrorTolerance.
    */
   vtkSetClampMacro(ErrorTolerance, double, 0.0, 0.1);
@@ -184,7 +185,7 @@ protected:
 
   int Method = QUADRATURE;
   int QuadratureOrder = 4;
-  double ErrorTolerance = 1.0 / 512.0;
+  double ErrorTolerance = 0.0;
   int SampleDimensions[3] = { 128, 128, 128 };
   double SampleDistance = 0.0;
   double EarlyRayTerminationOpacity = 0.999;

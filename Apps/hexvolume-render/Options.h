@@ -15,7 +15,7 @@ struct Options
   std::string Array;
   std::string Method = "quadrature";
   int Order = 4;
-  double ErrorTolerance = 1.0 / 512.0;
+  double ErrorTolerance = 0.0;
   int Resample[3] = { 128, 128, 128 };
   double Step = 0.0; // 0: the regular methods' default
   int Width = 256;

@@ -966,7 +966,7 @@ def targets(rows, tables):
                              % (dataset, method, tight["pieces"], loose["pieces"], tight["median_frame_s"],
                                 loose["median_frame_s"], verdict(loose["pieces"] < tight["pieces"]
                                                                  and loose["median_frame_s"] < tight["median_frame_s"]))
-                             + ("; the default 1/512 takes %.2fx the time of tolerance 0 (%d of %d cells curved)."
+                             + ("; 1/512 takes %.2fx the time of tolerance 0 (%d of %d cells curved)."
                                 % (default["median_frame_s"] / fixed["median_frame_s"], default["curved_cells"],
                                    default["cells"]) if fixed and default else "."))
     if tables:
