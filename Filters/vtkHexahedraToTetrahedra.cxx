@@ -18,11 +18,23 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <tetgen.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <deque>
+#include <functional>
 #include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -285,6 +297,461 @@ std::string IdList(const std::vector<vtkIdType>& ids)
   }
   return s.str();
 }
+
+// Why a cell's boundary is not given to TetGen (its error path frees memory twice on
+// the inputs it rejects; these are the ones it rejects).
+enum BoundaryDefect
+{
+  kBoundaryValid = 0,
+  kRepeatedPoints,
+  kZeroAreaFace,
+  kOpenSurface,
+  kSelfIntersecting,
+  kNumberOfDefects
+};
+const char* const kDefectNames[kNumberOfDefects] = { "", "repeated points", "zero-area faces",
+  "an open surface", "faces that intersect each other" };
+
+/// One cell for TetGen, as plain arrays (the child process touches no VTK object).
+struct TetGenJob
+{
+  vtkIdType Source = -1;
+  vtkIdType Corners[8];           // the hexahedron's global ids (for interpolation)
+  std::vector<vtkIdType> Ids;     // global id of each local point
+  std::vector<double> Points;     // 3 coordinates per local point
+  std::vector<int> Triangles;     // 3 local points per boundary triangle, outward alike
+  double Enclosed = 0.0;          // volume the triangles enclose
+  double Scale = 0.0;             // largest distance between two points
+};
+
+struct TetGenResult
+{
+  bool Done = false;
+  int Status = 0;
+  std::vector<double> Points;
+  std::vector<int> Tetrahedra;
+  std::string Failure;
+};
+
+/**
+ * The cell's boundary for TetGen: corners that share an id (wedges, pyramids, collapsed
+ * edges) merged, collapsed triangles dropped; then, with exact predicates, the checks
+ * that make it a valid piecewise linear complex: distinct coordinates, no zero-area
+ * triangle, a closed oriented surface (every edge in two triangles, once each way), no
+ * two triangles cutting through, touching or overlapping each other beyond the edge or
+ * the point they share.
+ */
+BoundaryDefect PrepareBoundary(
+  vtkPoints* points, const vtkIdType ids[8], const std::array<std::array<int, 3>, 12>& triangles, TetGenJob& job)
+{
+  int local[8];
+  std::vector<Kernel::Point_3> p;
+  for (int k = 0; k < 8; ++k)
+  {
+    job.Corners[k] = ids[k];
+    local[k] = -1;
+    for (int j = 0; j < k && local[k] < 0; ++j)
+    {
+      local[k] = ids[j] == ids[k] ? local[j] : -1;
+    }
+    if (local[k] < 0)
+    {
+      local[k] = static_cast<int>(job.Ids.size());
+      job.Ids.push_back(ids[k]);
+      double x[3];
+      points->GetPoint(ids[k], x);
+      job.Points.insert(job.Points.end(), x, x + 3);
+      p.emplace_back(x[0], x[1], x[2]);
+    }
+  }
+  for (size_t a = 0; a < p.size(); ++a)
+  {
+    for (size_t b = a + 1; b < p.size(); ++b)
+    {
+      if (p[a] == p[b])
+      {
+        return kRepeatedPoints;
+      }
+      job.Scale = std::max(job.Scale, std::sqrt(CGAL::to_double(CGAL::squared_distance(p[a], p[b]))));
+    }
+  }
+  if (p.size() < 4)
+  {
+    return kRepeatedPoints;
+  }
+  std::vector<std::array<int, 3>> tri;
+  for (const std::array<int, 3>& t : triangles)
+  {
+    const std::array<int, 3> l = { local[t[0]], local[t[1]], local[t[2]] };
+    if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2])
+    {
+      continue;
+    }
+    if (CGAL::collinear(p[l[0]], p[l[1]], p[l[2]]))
+    {
+      return kZeroAreaFace;
+    }
+    tri.push_back(l);
+  }
+  std::vector<std::pair<int, int>> edges;
+  for (const std::array<int, 3>& t : tri)
+  {
+    for (int e = 0; e < 3; ++e)
+    {
+      edges.emplace_back(t[e], t[(e + 1) % 3]);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t k = 0; k < p.size(); ++k)
+  {
+    const bool used = std::any_of(
+      tri.begin(), tri.end(), [k](const std::array<int, 3>& t) { return std::count(t.begin(), t.end(), int(k)) > 0; });
+    if (!used)
+    {
+      return kOpenSurface;
+    }
+  }
+  for (size_t e = 0; e < edges.size(); ++e)
+  {
+    const bool repeated = e + 1 < edges.size() && edges[e + 1] == edges[e];
+    if (repeated ||
+      !std::binary_search(edges.begin(), edges.end(), std::make_pair(edges[e].second, edges[e].first)))
+    {
+      return kOpenSurface;
+    }
+  }
+  auto triangle = [&](const std::array<int, 3>& t) { return Kernel::Triangle_3(p[t[0]], p[t[1]], p[t[2]]); };
+  for (size_t i = 0; i < tri.size(); ++i)
+  {
+    for (size_t j = i + 1; j < tri.size(); ++j)
+    {
+      int sharedI[3], freeI[3], freeJ[3], shared = 0, nfi = 0, nfj = 0;
+      for (int a = 0; a < 3; ++a)
+      {
+        if (std::find(tri[j].begin(), tri[j].end(), tri[i][a]) != tri[j].end())
+        {
+          sharedI[shared++] = tri[i][a];
+        }
+        else
+        {
+          freeI[nfi++] = tri[i][a];
+        }
+      }
+      for (int b = 0; b < 3; ++b)
+      {
+        if (std::find(tri[i].begin(), tri[i].end(), tri[j][b]) == tri[i].end())
+        {
+          freeJ[nfj++] = tri[j][b];
+        }
+      }
+      bool cut = false;
+      if (shared == 0)
+      {
+        cut = CGAL::do_intersect(triangle(tri[i]), triangle(tri[j]));
+      }
+      else if (shared == 1)
+      {
+        // They meet at the shared point; any more of the (convex) intersection reaches
+        // the edge opposite that point in one of them.
+        cut = CGAL::do_intersect(Kernel::Segment_3(p[freeI[0]], p[freeI[1]]), triangle(tri[j])) ||
+          CGAL::do_intersect(Kernel::Segment_3(p[freeJ[0]], p[freeJ[1]]), triangle(tri[i]));
+      }
+      else if (shared == 2)
+      {
+        // Across their common edge they only overlap when folded flat onto each other.
+        const Kernel::Point_3& a = p[sharedI[0]];
+        const Kernel::Point_3& b = p[sharedI[1]];
+        cut = CGAL::coplanar(a, b, p[freeI[0]], p[freeJ[0]]) &&
+          CGAL::coplanar_orientation(a, b, p[freeI[0]], p[freeJ[0]]) == CGAL::POSITIVE;
+      }
+      else
+      {
+        cut = true;
+      }
+      if (cut)
+      {
+        return kSelfIntersecting;
+      }
+    }
+  }
+  job.Triangles.reserve(3 * tri.size());
+  for (const std::array<int, 3>& t : tri)
+  {
+    job.Triangles.insert(job.Triangles.end(), t.begin(), t.end());
+    const double* a = &job.Points[3 * t[0]];
+    const double* b = &job.Points[3 * t[1]];
+    const double* c = &job.Points[3 * t[2]];
+    job.Enclosed += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                      a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+  }
+  return kBoundaryValid;
+}
+
+template <typename T>
+void Append(std::vector<char>& buffer, const T* values, size_t count)
+{
+  const char* bytes = reinterpret_cast<const char*>(values);
+  buffer.insert(buffer.end(), bytes, bytes + count * sizeof(T));
+}
+
+bool WriteAll(int fd, const std::vector<char>& buffer)
+{
+  size_t written = 0;
+  while (written < buffer.size())
+  {
+    const ssize_t n = ::write(fd, buffer.data() + written, buffer.size() - written);
+    if (n < 0 && errno == EINTR)
+    {
+      continue;
+    }
+    if (n <= 0)
+    {
+      return false;
+    }
+    written += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+using Tetrahedralizer = std::function<int(const TetGenJob&, std::vector<double>&, std::vector<int>&)>;
+
+// Record header on the pipe: batch index (-1 ends the batch), status, points, tetrahedra.
+constexpr size_t kHeaderBytes = 4 * sizeof(int32_t);
+// Bounds on what a record may announce (an 8-point cell gets a few dozen tetrahedra).
+constexpr int32_t kMaximumRecordItems = 1 << 20;
+
+/**
+ * Jobs [begin, end) in one forked child, results piped back one record per cell as soon
+ * as it is done. Returns the first job without a result (end when all have one) and in
+ * `failure` why it has none; `started` is false when no process could be started.
+ * Between the records the parent waits at most `timeout` seconds, then kills the child.
+ * The child is always reaped here, also when another process holds a copy of the write
+ * end (a fork from another thread) and the pipe never reports its end.
+ */
+size_t RunBatch(const std::vector<TetGenJob>& jobs, size_t begin, size_t end, double timeout,
+  const Tetrahedralizer& run, std::vector<TetGenResult>& results, std::string& failure, bool& started)
+{
+  started = false;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+  {
+    failure = std::string("no pipe for TetGen's process: ") + std::strerror(errno);
+    return begin;
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0)
+  {
+    failure = std::string("TetGen's process could not be started: ") + std::strerror(errno);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return begin;
+  }
+  if (pid == 0)
+  {
+    // The child: TetGen and the pipe only, then _exit (no atexit handler, static
+    // destructor or stdio flush of the parent's state runs twice). TetGen prints its
+    // errors on stdout; the parent reports them instead. The host's crash handlers
+    // (VTK's logger prints a stack trace on SIGABRT) are not for a
+    // child dying of TetGen's double free: the default action, so the parent sees the signal.
+    ::close(fds[0]);
+    for (int s : { SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGPIPE })
+    {
+      ::signal(s, SIG_DFL);
+    }
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null >= 0)
+    {
+      ::dup2(null, STDOUT_FILENO);
+      ::close(null);
+    }
+    std::vector<char> record;
+    std::vector<double> outPoints;
+    std::vector<int> outTets;
+    for (size_t j = begin; j < end; ++j)
+    {
+      outPoints.clear();
+      outTets.clear();
+      int32_t status = 0;
+      try
+      {
+        status = run(jobs[j], outPoints, outTets);
+      }
+      catch (...)
+      {
+        status = -1;
+      }
+      int32_t header[4] = { static_cast<int32_t>(j - begin), status, 0, 0 };
+      if (status == 0 && outPoints.size() / 3 < size_t(kMaximumRecordItems) &&
+        outTets.size() / 4 < size_t(kMaximumRecordItems))
+      {
+        header[2] = static_cast<int32_t>(outPoints.size() / 3);
+        header[3] = static_cast<int32_t>(outTets.size() / 4);
+      }
+      else if (status == 0)
+      {
+        header[1] = -2;
+      }
+      record.clear();
+      Append(record, header, 4);
+      Append(record, outPoints.data(), 3 * static_cast<size_t>(header[2]));
+      for (size_t t = 0; t < 4 * static_cast<size_t>(header[3]); ++t)
+      {
+        const int32_t v = outTets[t];
+        Append(record, &v, 1);
+      }
+      if (!WriteAll(fds[1], record))
+      {
+        ::_exit(2);
+      }
+    }
+    const int32_t last[4] = { -1, 0, 0, 0 };
+    record.clear();
+    Append(record, last, 4);
+    ::_exit(WriteAll(fds[1], record) ? 0 : 2);
+  }
+
+  started = true;
+  ::close(fds[1]);
+  ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+  std::vector<char> buffer;
+  size_t parsed = 0, next = begin;
+  bool finished = false, corrupt = false, timedOut = false, reaped = false;
+  int status = 0;
+  auto parse = [&]() {
+    while (!finished && !corrupt && buffer.size() - parsed >= kHeaderBytes)
+    {
+      int32_t header[4];
+      std::memcpy(header, buffer.data() + parsed, kHeaderBytes);
+      if (header[0] == -1)
+      {
+        finished = true;
+        break;
+      }
+      if (header[0] != static_cast<int32_t>(next - begin) || header[2] < 0 || header[3] < 0 ||
+        header[2] >= kMaximumRecordItems || header[3] >= kMaximumRecordItems)
+      {
+        corrupt = true;
+        break;
+      }
+      const size_t pointBytes = 3 * sizeof(double) * size_t(header[2]);
+      const size_t tetBytes = 4 * sizeof(int32_t) * size_t(header[3]);
+      if (buffer.size() - parsed < kHeaderBytes + pointBytes + tetBytes)
+      {
+        break;
+      }
+      TetGenResult& r = results[next];
+      r.Done = true;
+      r.Status = header[1];
+      r.Points.resize(3 * size_t(header[2]));
+      std::memcpy(r.Points.data(), buffer.data() + parsed + kHeaderBytes, pointBytes);
+      r.Tetrahedra.resize(4 * size_t(header[3]));
+      for (size_t t = 0; t < r.Tetrahedra.size(); ++t)
+      {
+        int32_t v;
+        std::memcpy(&v, buffer.data() + parsed + kHeaderBytes + pointBytes + t * sizeof(int32_t), sizeof v);
+        r.Tetrahedra[t] = v;
+      }
+      parsed += kHeaderBytes + pointBytes + tetBytes;
+      ++next;
+    }
+  };
+  auto drain = [&]() {
+    char chunk[65536];
+    for (;;)
+    {
+      const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
+      if (n > 0)
+      {
+        buffer.insert(buffer.end(), chunk, chunk + n);
+        continue;
+      }
+      if (n < 0 && errno == EINTR)
+      {
+        continue;
+      }
+      break;
+    }
+    parse();
+  };
+  auto lastData = std::chrono::steady_clock::now();
+  while (!finished && !corrupt)
+  {
+    pollfd pfd = { fds[0], POLLIN, 0 };
+    const int ready = ::poll(&pfd, 1, 100);
+    if (ready < 0 && errno != EINTR)
+    {
+      break;
+    }
+    if (ready > 0)
+    {
+      char chunk[65536];
+      const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
+      if (n > 0)
+      {
+        buffer.insert(buffer.end(), chunk, chunk + n);
+        lastData = std::chrono::steady_clock::now();
+        parse();
+        continue;
+      }
+      if (n == 0 || (errno != EAGAIN && errno != EINTR))
+      {
+        break; // every write end closed: the child is gone
+      }
+      continue;
+    }
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid || (w < 0 && errno == ECHILD))
+    {
+      reaped = true; // gone, with what it wrote still in the pipe
+      drain();
+      break;
+    }
+    const double quiet = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastData).count();
+    if (quiet > timeout)
+    {
+      ::kill(pid, SIGKILL);
+      timedOut = true;
+      break;
+    }
+  }
+  ::close(fds[0]);
+  bool statusKnown = reaped;
+  if (!reaped)
+  {
+    pid_t w;
+    while ((w = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR)
+    {
+    }
+    statusKnown = w == pid;
+  }
+  if (next < end)
+  {
+    std::ostringstream why;
+    if (timedOut)
+    {
+      why << "took more than " << timeout << " s (its process was killed)";
+    }
+    else if (corrupt)
+    {
+      why << "its process wrote an unreadable result";
+    }
+    else if (statusKnown && WIFSIGNALED(status))
+    {
+      why << "its process was killed by signal " << WTERMSIG(status) << " (" << ::strsignal(WTERMSIG(status))
+          << ")";
+    }
+    else if (statusKnown && WIFEXITED(status) && WEXITSTATUS(status) != 0)
+    {
+      why << "its process exited with status " << WEXITSTATUS(status);
+    }
+    else
+    {
+      why << "its process ended without a result";
+    }
+    failure = why.str();
+  }
+  return next;
+}
 }
 
 vtkHexahedraToTetrahedra::vtkHexahedraToTetrahedra() = default;
@@ -298,6 +765,7 @@ int vtkHexahedraToTetrahedra::RequestData(
   this->NumberOfFiveSplitCells = this->NumberOfSixSplitCells = this->NumberOfFallbackCells = 0;
   this->NumberOfSteinerCells = this->NumberOfInvertedCells = this->NumberOfDegenerateCells = 0;
   this->NumberOfDroppedTetrahedra = this->NumberOfSkippedCells = this->NumberOfTwistedCells = 0;
+  this->NumberOfRejectedCells = this->NumberOfTetGenFailedCells = this->NumberOfTetGenProcesses = 0;
   if (!input || !input->GetPoints() || input->GetNumberOfCells() == 0)
   {
     vtkErrorMacro("The input is empty.");
@@ -526,7 +994,9 @@ int vtkHexahedraToTetrahedra::RequestData(
   original->SetName("OriginalCellId");
   vtkNew<vtkCellArray> tets;
   tets->AllocateEstimate(6 * numHex + static_cast<vtkIdType>(passThrough.size()), 4);
-  std::vector<vtkIdType> inverted, degenerate, twisted;
+  std::vector<vtkIdType> inverted, degenerate;
+  std::vector<vtkIdType> rejected[kNumberOfDefects];
+  std::vector<TetGenJob> jobs;
 
   // Emit one tetrahedron (global ids), positively oriented, unless it is flat.
   auto emit = [&](vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType d, vtkIdType source) {
@@ -610,7 +1080,10 @@ int vtkHexahedraToTetrahedra::RequestData(
         const hvn::Vec3<double> p0 = position(t[0]);
         sum += std::abs(glm::dot(position(t[1]) - p0, glm::cross(position(t[2]) - p0, position(t[3]) - p0))) / 6.0;
       }
-      return std::abs(sum - std::abs(enclosed)) <= 1e-9 * scale * scale * scale;
+      // A cell with volume at its centre whose faces enclose none (corners across it
+      // sharing an id pinch it) has no split: its tetrahedra would all be flat.
+      const double tolerance = 1e-9 * scale * scale * scale;
+      return std::abs(enclosed) > tolerance && std::abs(sum - std::abs(enclosed)) <= tolerance;
     };
     if (SplitWithDiagonals(ids, diagonals, valid, local))
     {
@@ -623,7 +1096,7 @@ int vtkHexahedraToTetrahedra::RequestData(
     }
     // No valid split without an interior point: TetGen, boundary triangles fixed,
     // provided they bound a polyhedron at all (a cell twisted so far that its faces cut
-    // each other has no tetrahedralisation; TetGen 1.5 would also crash on it).
+    // each other has no tetrahedralisation). The triangles turn the way their faces do.
     std::array<std::array<int, 3>, 12> triangles;
     for (int f = 0; f < 6; ++f)
     {
@@ -632,149 +1105,133 @@ int vtkHexahedraToTetrahedra::RequestData(
       {
         ++m;
       }
-      for (int half = 0; half < 2; ++half)
-      {
-        triangles[2 * f + half] = { hvn::kHexFaces[f][m], hvn::kHexFaces[f][(m + 1 + 2 * half) % 4],
-          hvn::kHexFaces[f][(m + 2) % 4] };
-      }
+      triangles[2 * f] = { hvn::kHexFaces[f][m], hvn::kHexFaces[f][(m + 1) % 4], hvn::kHexFaces[f][(m + 2) % 4] };
+      triangles[2 * f + 1] = { hvn::kHexFaces[f][m], hvn::kHexFaces[f][(m + 2) % 4],
+        hvn::kHexFaces[f][(m + 3) % 4] };
     }
-    bool selfIntersecting = false;
-    for (int i = 0; i < 12 && !selfIntersecting; ++i)
+    TetGenJob job;
+    job.Source = source;
+    const BoundaryDefect defect = PrepareBoundary(points, ids, triangles, job);
+    if (defect != kBoundaryValid)
     {
-      for (int j = i + 1; j < 12 && !selfIntersecting; ++j)
-      {
-        // Triangles that share a point touch there by construction, but one can still
-        // pass through the other: then the edge opposite the shared point cuts the
-        // other triangle. Collapsed ones (a repeated point) have no area to cut.
-        bool collapsed = false;
-        for (int t : { i, j })
-        {
-          const std::array<int, 3>& tri = triangles[t];
-          collapsed = collapsed || ids[tri[0]] == ids[tri[1]] || ids[tri[1]] == ids[tri[2]] || ids[tri[0]] == ids[tri[2]];
-        }
-        int shared = 0;
-        for (int a : triangles[i])
-        {
-          for (int b : triangles[j])
-          {
-            shared += ids[a] == ids[b] ? 1 : 0;
-          }
-        }
-        if (collapsed || shared > 1)
-        {
-          continue;
-        }
-        auto point = [&](int corner) { return ToPoint(points, ids[corner]); };
-        auto tri = [&](int t) {
-          return Kernel::Triangle_3(point(triangles[t][0]), point(triangles[t][1]), point(triangles[t][2]));
-        };
-        if (shared == 0)
-        {
-          selfIntersecting = CGAL::do_intersect(tri(i), tri(j));
-          continue;
-        }
-        // The edge of triangle `t` opposite the point it shares with triangle `other`.
-        auto opposite = [&](int t, int other) {
-          int end[2], n = 0;
-          for (int a : triangles[t])
-          {
-            bool inOther = false;
-            for (int b : triangles[other])
-            {
-              inOther = inOther || ids[a] == ids[b];
-            }
-            if (!inOther && n < 2)
-            {
-              end[n++] = a;
-            }
-          }
-          return Kernel::Segment_3(point(end[0]), point(end[1]));
-        };
-        selfIntersecting = CGAL::do_intersect(opposite(i, j), tri(j)) || CGAL::do_intersect(opposite(j, i), tri(i));
-      }
-    }
-    if (selfIntersecting)
-    {
-      twisted.push_back(source);
+      rejected[defect].push_back(source);
       continue;
     }
-    tetgenio in, out;
-    in.numberofpoints = 8;
-    in.pointlist = new REAL[24];
-    for (int k = 0; k < 8; ++k)
+    jobs.push_back(std::move(job));
+  }
+
+  // TetGen, in child processes (never in this one: a crash there would take the host
+  // application with it).
+  std::vector<TetGenResult> results(jobs.size());
+  const Tetrahedralizer run = [this](const TetGenJob& job, std::vector<double>& outPoints, std::vector<int>& outTets) {
+    return this->TetrahedralizeBoundary(job.Source, static_cast<int>(job.Ids.size()), job.Points.data(),
+      static_cast<int>(job.Triangles.size() / 3), job.Triangles.data(), outPoints, outTets);
+  };
+  for (size_t next = 0; next < jobs.size() && !this->CheckAbort();)
+  {
+    const size_t end = std::min(jobs.size(), next + static_cast<size_t>(this->TetGenBatchSize));
+    std::string failure;
+    bool started = false;
+    const size_t stop = RunBatch(jobs, next, end, this->TetGenCellTimeout, run, results, failure, started);
+    if (!started)
     {
-      double p[3];
-      inPoints->GetPoint(ids[k], p);
-      for (int a = 0; a < 3; ++a)
+      for (size_t j = next; j < jobs.size(); ++j)
       {
-        in.pointlist[3 * k + a] = p[a];
+        results[j].Failure = failure;
       }
+      break;
     }
-    in.numberoffacets = 12;
-    in.facetlist = new tetgenio::facet[12];
-    in.facetmarkerlist = nullptr;
-    for (int t = 0; t < 12; ++t)
+    ++this->NumberOfTetGenProcesses;
+    if (stop < end)
     {
-      tetgenio::facet& facet = in.facetlist[t];
-      tetgenio::init(&facet);
-      facet.numberofpolygons = 1;
-      facet.polygonlist = new tetgenio::polygon[1];
-      tetgenio::init(&facet.polygonlist[0]);
-      facet.polygonlist[0].numberofvertices = 3;
-      facet.polygonlist[0].vertexlist = new int[3];
-      for (int v = 0; v < 3; ++v)
+      results[stop].Failure = failure; // that cell only: the rest of the batch runs again
+    }
+    next = std::min(end, stop + 1);
+  }
+  std::vector<std::pair<vtkIdType, std::string>> failed;
+  vtkNew<vtkIdList> corners;
+  corners->SetNumberOfIds(8);
+  for (size_t j = 0; j < jobs.size(); ++j)
+  {
+    const TetGenJob& job = jobs[j];
+    const TetGenResult& r = results[j];
+    const size_t n = job.Ids.size();
+    const size_t outPoints = r.Points.size() / 3;
+    std::string why = r.Failure;
+    if (why.empty() && !r.Done)
+    {
+      why = "not run";
+    }
+    else if (why.empty() && r.Status != 0)
+    {
+      why = r.Status == -2 ? "TetGen's output was too large" : "TetGen failed (code " + std::to_string(r.Status) + ")";
+    }
+    else if (why.empty() && (outPoints < n || r.Tetrahedra.empty() ||
+               !std::equal(job.Points.begin(), job.Points.end(), r.Points.begin())))
+    {
+      why = "TetGen's output does not keep the cell's points";
+    }
+    double sum = 0.0;
+    for (size_t t = 0; why.empty() && t < r.Tetrahedra.size() / 4; ++t)
+    {
+      hvn::Vec3<double> v[4] = {};
+      for (int k = 0; k < 4; ++k)
       {
-        facet.polygonlist[0].vertexlist[v] = triangles[t][v];
+        const int i = r.Tetrahedra[4 * t + k];
+        if (i < 0 || static_cast<size_t>(i) >= outPoints || !std::isfinite(r.Points[3 * i]) ||
+          !std::isfinite(r.Points[3 * i + 1]) || !std::isfinite(r.Points[3 * i + 2]))
+        {
+          why = "TetGen's output is invalid";
+          break;
+        }
+        v[k] = hvn::Vec3<double>(r.Points[3 * i], r.Points[3 * i + 1], r.Points[3 * i + 2]);
       }
+      if (!why.empty())
+      {
+        break;
+      }
+      sum += std::abs(glm::dot(v[1] - v[0], glm::cross(v[2] - v[0], v[3] - v[0]))) / 6.0;
     }
-    char switches[] = "pYQ";
-    bool ok = true;
-    try
+    // The same test as a split's: tetrahedra that fill the cell without overlapping.
+    if (why.empty() && std::abs(sum - std::abs(job.Enclosed)) > 1e-9 * job.Scale * job.Scale * job.Scale)
     {
-      tetrahedralize(switches, &in, &out);
+      why = "TetGen's tetrahedra do not fill the cell";
     }
-    catch (...)
+    if (!why.empty())
     {
-      ok = false;
-    }
-    if (!ok || out.numberoftetrahedra == 0)
-    {
-      vtkWarningMacro("TetGen could not tetrahedralise cell " << source << "; it is left out.");
+      failed.emplace_back(job.Source, why);
       continue;
     }
     // Steiner points get the trilinear interpolation of the corner data.
-    std::vector<vtkIdType> global(static_cast<size_t>(out.numberofpoints));
+    std::vector<vtkIdType> global(job.Ids);
+    global.resize(outPoints);
     hvn::Vec3<double> x[8], a[8];
     for (int k = 0; k < 8; ++k)
     {
-      global[k] = ids[k];
-      x[k] = hvn::Vec3<double>(in.pointlist[3 * k], in.pointlist[3 * k + 1], in.pointlist[3 * k + 2]);
+      double p[3];
+      inPoints->GetPoint(job.Corners[k], p);
+      x[k] = hvn::Vec3<double>(p[0], p[1], p[2]);
+      corners->SetId(k, job.Corners[k]);
     }
     hvn::TrilinearCoefficients(x, a);
-    vtkNew<vtkIdList> corners;
-    corners->SetNumberOfIds(8);
-    for (int k = 0; k < 8; ++k)
+    for (size_t k = n; k < outPoints; ++k)
     {
-      corners->SetId(k, ids[k]);
-    }
-    for (int k = 8; k < out.numberofpoints; ++k)
-    {
-      const hvn::Vec3<double> p(out.pointlist[3 * k], out.pointlist[3 * k + 1], out.pointlist[3 * k + 2]);
-      hvn::Vec3<double> r;
-      hvn::InvertTrilinear(a, p, hvn::Vec3<double>(0.5), 50, 1e-14, 1e-14, r);
+      const hvn::Vec3<double> p(r.Points[3 * k], r.Points[3 * k + 1], r.Points[3 * k + 2]);
+      hvn::Vec3<double> rst;
+      hvn::InvertTrilinear(a, p, hvn::Vec3<double>(0.5), 50, 1e-14, 1e-14, rst);
       double weights[8];
       for (int q = 0; q < 8; ++q)
       {
         const int* cp = hvn::kCornerParametric[q];
-        weights[q] = (cp[0] ? r.x : 1 - r.x) * (cp[1] ? r.y : 1 - r.y) * (cp[2] ? r.z : 1 - r.z);
+        weights[q] = (cp[0] ? rst.x : 1 - rst.x) * (cp[1] ? rst.y : 1 - rst.y) * (cp[2] ? rst.z : 1 - rst.z);
       }
       global[k] = points->InsertNextPoint(p.x, p.y, p.z);
       outPD->InterpolatePoint(inPD, global[k], corners, weights);
     }
-    for (int t = 0; t < out.numberoftetrahedra; ++t)
+    for (size_t t = 0; t < r.Tetrahedra.size() / 4; ++t)
     {
-      const int* v = &out.tetrahedronlist[4 * t];
-      emit(global[v[0]], global[v[1]], global[v[2]], global[v[3]], source);
+      const int* v = &r.Tetrahedra[4 * t];
+      emit(global[v[0]], global[v[1]], global[v[2]], global[v[3]], job.Source);
     }
     ++this->NumberOfSteinerCells;
   }
@@ -815,11 +1272,38 @@ int vtkHexahedraToTetrahedra::RequestData(
     vtkWarningMacro(<< degenerate.size() << " hexahedra have no volume (degenerate): " << IdList(degenerate)
                     << "; " << this->NumberOfDroppedTetrahedra << " flat tetrahedra were dropped.");
   }
-  this->NumberOfTwistedCells = static_cast<vtkIdType>(twisted.size());
-  if (!twisted.empty())
+  this->NumberOfTwistedCells = static_cast<vtkIdType>(rejected[kSelfIntersecting].size());
+  std::vector<vtkIdType> allRejected;
+  std::ostringstream reasons;
+  for (int d = kBoundaryValid + 1; d < kNumberOfDefects; ++d)
   {
-    vtkWarningMacro(<< twisted.size() << " hexahedra are twisted so far that their faces intersect each other: "
-                    << IdList(twisted) << "; they have no tetrahedralisation and are left out.");
+    allRejected.insert(allRejected.end(), rejected[d].begin(), rejected[d].end());
+    if (!rejected[d].empty())
+    {
+      reasons << (reasons.tellp() > 0 ? ", " : "") << rejected[d].size() << " with " << kDefectNames[d];
+    }
+  }
+  std::sort(allRejected.begin(), allRejected.end());
+  this->NumberOfRejectedCells = static_cast<vtkIdType>(allRejected.size());
+  if (!allRejected.empty())
+  {
+    vtkWarningMacro(<< allRejected.size() << " cells have no split into tetrahedra and a boundary TetGen cannot take ("
+                    << reasons.str() << "): " << IdList(allRejected) << "; they are left out.");
+  }
+  this->NumberOfTetGenFailedCells = static_cast<vtkIdType>(failed.size());
+  if (!failed.empty())
+  {
+    std::ostringstream list;
+    for (size_t i = 0; i < failed.size() && i < 10; ++i)
+    {
+      list << (i ? "; " : "") << failed[i].first << " (" << failed[i].second << ")";
+    }
+    if (failed.size() > 10)
+    {
+      list << "; ... (" << failed.size() << " in all)";
+    }
+    vtkWarningMacro(<< failed.size() << " cells were not tetrahedralised by TetGen: " << list.str()
+                    << "; they are left out.");
   }
   if (this->NumberOfSkippedCells > 0)
   {
@@ -841,4 +1325,57 @@ void vtkHexahedraToTetrahedra::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfSixSplitCells: " << this->NumberOfSixSplitCells << "\n";
   os << indent << "NumberOfFallbackCells: " << this->NumberOfFallbackCells << "\n";
   os << indent << "NumberOfSteinerCells: " << this->NumberOfSteinerCells << "\n";
+  os << indent << "NumberOfInvertedCells: " << this->NumberOfInvertedCells << "\n";
+  os << indent << "NumberOfDegenerateCells: " << this->NumberOfDegenerateCells << "\n";
+  os << indent << "NumberOfTwistedCells: " << this->NumberOfTwistedCells << "\n";
+  os << indent << "NumberOfRejectedCells: " << this->NumberOfRejectedCells << "\n";
+  os << indent << "NumberOfTetGenFailedCells: " << this->NumberOfTetGenFailedCells << "\n";
+  os << indent << "NumberOfTetGenProcesses: " << this->NumberOfTetGenProcesses << "\n";
+  os << indent << "NumberOfDroppedTetrahedra: " << this->NumberOfDroppedTetrahedra << "\n";
+  os << indent << "NumberOfSkippedCells: " << this->NumberOfSkippedCells << "\n";
+  os << indent << "TetGenBatchSize: " << this->TetGenBatchSize << "\n";
+  os << indent << "TetGenCellTimeout: " << this->TetGenCellTimeout << "\n";
+}
+
+int vtkHexahedraToTetrahedra::TetrahedralizeBoundary(vtkIdType, int numberOfPoints, const double* points,
+  int numberOfTriangles, const int* triangles, std::vector<double>& outPoints, std::vector<int>& outTetrahedra)
+{
+  tetgenio in, out;
+  in.numberofpoints = numberOfPoints;
+  in.pointlist = new REAL[3 * numberOfPoints];
+  std::copy(points, points + 3 * numberOfPoints, in.pointlist);
+  in.numberoffacets = numberOfTriangles;
+  in.facetlist = new tetgenio::facet[numberOfTriangles];
+  in.facetmarkerlist = nullptr;
+  for (int t = 0; t < numberOfTriangles; ++t)
+  {
+    tetgenio::facet& facet = in.facetlist[t];
+    tetgenio::init(&facet);
+    facet.numberofpolygons = 1;
+    facet.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&facet.polygonlist[0]);
+    facet.polygonlist[0].numberofvertices = 3;
+    facet.polygonlist[0].vertexlist = new int[3];
+    std::copy(triangles + 3 * t, triangles + 3 * t + 3, facet.polygonlist[0].vertexlist);
+  }
+  char switches[] = "pYQ";
+  try
+  {
+    tetrahedralize(switches, &in, &out);
+  }
+  catch (int code)
+  {
+    return code > 0 ? code : 1;
+  }
+  catch (...)
+  {
+    return 1;
+  }
+  if (out.numberoftetrahedra <= 0 || out.numberofcorners != 4)
+  {
+    return 1;
+  }
+  outPoints.assign(out.pointlist, out.pointlist + 3 * out.numberofpoints);
+  outTetrahedra.assign(out.tetrahedronlist, out.tetrahedronlist + 4 * out.numberoftetrahedra);
+  return 0;
 }

@@ -6,6 +6,7 @@ include("${VTK_DIR}/vtkTestingRenderingDriver.cmake")
 set(hexvolume_cxx_tests
   TestBilinearPatch.cxx
   TestHexahedraToTetrahedra.cxx
+  TestHexahedraToTetrahedraRandom.cxx
   TestControlPointTable.cxx
   TestGaussLegendre.cxx
   TestGraphicsResources.cxx
@@ -69,6 +70,11 @@ target_link_libraries(HexVolumeCxxTests PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonMath VTK::CommonSystem
   VTK::FiltersGeometry VTK::FiltersSources VTK::InteractionStyle VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::opengl VTK::FiltersCore VTK::RenderingFreeType VTK::TestingCore VTK::TestingRendering VTK::vtksys)
+# The random tetrahedralisation test checks orientations exactly, in GMP's rationals
+# (independent of the CGAL predicates the filter uses, and without CGAL's compile flags).
+find_library(HEXVOLUME_GMPXX_LIBRARY gmpxx REQUIRED)
+find_library(HEXVOLUME_GMP_LIBRARY gmp REQUIRED)
+target_link_libraries(HexVolumeCxxTests PRIVATE ${HEXVOLUME_GMPXX_LIBRARY} ${HEXVOLUME_GMP_LIBRARY})
 target_compile_options(HexVolumeCxxTests PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS HexVolumeCxxTests
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType HexVolume::HexVolume)
@@ -115,3 +121,5 @@ foreach (test_file IN LISTS hexvolume_cxx_tests)
   endif ()
   set_tests_properties("HexVolume::${test_name}" PROPERTIES LABELS "${labels}" TIMEOUT 600)
 endforeach ()
+# 10^4 random cells, TetGen in child processes: bounded (2 loaded cores, measured well under).
+set_tests_properties("HexVolume::TestHexahedraToTetrahedraRandom" PROPERTIES TIMEOUT 60)
