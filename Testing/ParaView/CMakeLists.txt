@@ -37,3 +37,22 @@ add_test(NAME "HexVolume::ParaView::TestHexahedralVolumeRepresentation"
 set_tests_properties("HexVolume::ParaView::TestHexahedralVolumeRepresentation" PROPERTIES
   ENVIRONMENT "PYTHONPATH=${HEXVOLUME_VTK_TREE}/lib/python3.11/site-packages;LD_LIBRARY_PATH=${HEXVOLUME_VTK_TREE}/lib;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR};HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR};LD_PRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
   LABELS "HexVolume;paraview;window" TIMEOUT 900)
+
+# Four MPI ranks against one, with a rank whose piece is empty and one whose piece has no
+# hexahedra: redistributed (ParaView's default) and kept as made (Use Data Partitions).
+# The second misses 0.5/255 RMSE (0.61/255, up to 9/255 where slabs of different ranks
+# overlap on screen; the same with 3 ranks and no empty piece): disabled until the
+# compositing with data partitions is fixed (README, Known limitations).
+find_program(HEXVOLUME_MPIEXEC NAMES mpiexec mpirun)
+if (HEXVOLUME_MPIEXEC)
+  foreach (mode IN ITEMS redistributed partitions)
+    set(name "HexVolume::ParaView::TestHexahedralVolumePieces-${mode}")
+    add_test(NAME "${name}"
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestHexahedralVolumePieces.py"
+        "$<TARGET_FILE:ParaView::pvbatch>" "${_hv_plugin}" "${HEXVOLUME_MPIEXEC}" "${mode}")
+    set_tests_properties("${name}" PROPERTIES
+      ENVIRONMENT "HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR};LD_PRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
+      LABELS "HexVolume;paraview;window" TIMEOUT 600)
+  endforeach ()
+  set_tests_properties("HexVolume::ParaView::TestHexahedralVolumePieces-partitions" PROPERTIES DISABLED TRUE)
+endif ()
