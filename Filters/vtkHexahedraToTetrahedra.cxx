@@ -643,7 +643,10 @@ size_t RunBatch(const std::vector<TetGenJob>& jobs, size_t begin, size_t end, do
       r.Done = true;
       r.Status = header[1];
       r.Points.resize(3 * size_t(header[2]));
-      std::memcpy(r.Points.data(), buffer.data() + parsed + kHeaderBytes, pointBytes);
+      if (pointBytes > 0) // a failed cell sends none (and memcpy takes no null pointer)
+      {
+        std::memcpy(r.Points.data(), buffer.data() + parsed + kHeaderBytes, pointBytes);
+      }
       r.Tetrahedra.resize(4 * size_t(header[3]));
       for (size_t t = 0; t < r.Tetrahedra.size(); ++t)
       {
