@@ -15,6 +15,7 @@
 #include "vtkRayCastCompositeFS.h"
 #include "vtkRayCastListCommon.h"
 #include "vtkRayCastResumeCommon.h"
+#include "vtkRayCastStorageCommon.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
@@ -339,7 +340,6 @@ std::string vtkHexVolumeRayCastPasses::CommonDefinitions()
   std::string s = "#version " + std::to_string(100 * kRequiredMajorVersion + 10 * kRequiredMinorVersion) + " core\n";
   s += Define("HV_TRANSFER_FUNCTION_BINDING", TransferFunctionBinding);
   s += Define("HV_PSI_BINDING", PsiBinding);
-  s += Define("HV_BOUNDARY_BINDING", BoundaryBinding);
   s += Define("HV_FRAGMENTS_BINDING", FragmentsBinding);
   s += Define("HV_COUNTERS_BINDING", CountersBinding);
   s += Define("HV_TABLE_BINDING", TableBinding);
@@ -379,12 +379,31 @@ bool vtkHexVolumeRayCastPasses::SetContext(vtkRenderer* ren, std::string& error)
     this->Callback->RegisterGraphicsResources(window);
     this->SupportError.clear();
     this->Supported = IsSupported(window, this->SupportError);
-    GLint maxBlock = 0;
+    GLint64 maxBlock = 0;
+    GLint bindings = 0, computeBlocks = 0, fragmentBlocks = 0, vertexBlocks = 0, geometryBlocks = 0;
+    GLint dedicatedKiB = 0;
     if (this->Supported)
     {
-      glGetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxBlock);
+      glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxBlock);
+      glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &bindings);
+      glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &computeBlocks);
+      glGetIntegerv(GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS, &fragmentBlocks);
+      glGetIntegerv(GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS, &vertexBlocks);
+      glGetIntegerv(GL_MAX_GEOMETRY_SHADER_STORAGE_BLOCKS, &geometryBlocks);
+      // OpenGL has no query for the memory of the GPU; NVIDIA's extension says it, and
+      // elsewhere an allocation that does not fit says GL_OUT_OF_MEMORY.
+      if (glewIsSupported("GL_NVX_gpu_memory_info"))
+      {
+        glGetIntegerv(GL_GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX, &dedicatedKiB);
+      }
     }
     this->MaxStorageBlockSize = maxBlock;
+    this->MaxStorageBindings = bindings;
+    this->MaxComputeStorageBlocks = computeBlocks;
+    this->MaxFragmentStorageBlocks = fragmentBlocks;
+    this->MaxVertexStorageBlocks = vertexBlocks;
+    this->MaxGeometryStorageBlocks = geometryBlocks;
+    this->DedicatedMemory = 1024LL * dedicatedKiB;
   }
   if (!this->Supported)
   {
@@ -393,22 +412,237 @@ bool vtkHexVolumeRayCastPasses::SetContext(vtkRenderer* ren, std::string& error)
   return this->Supported;
 }
 
-void vtkHexVolumeRayCastPasses::UploadBuffer(int binding, const void* data, size_t bytes)
+// (Re)allocate `buffer` with `bytes` bytes (at least one word: an empty buffer cannot
+// be bound) and fill it from `data` when given; false when the GL ran out of memory.
+bool vtkHexVolumeRayCastPasses::AllocateBuffer(GLuint& buffer, const void* data, size_t bytes)
 {
-  if (!this->Buffers[binding])
+  if (!buffer)
   {
-    glGenBuffers(1, &this->Buffers[binding]);
+    glGenBuffers(1, &buffer);
   }
-  glBindBuffer(GL_SHADER_STORAGE_BUFFER, this->Buffers[binding]);
-  // An empty buffer cannot be bound; keep at least one word.
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffer);
   const size_t size = std::max<size_t>(bytes, 4);
   glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(size), nullptr, GL_STATIC_DRAW);
-  if (data && bytes > 0)
+  bool outOfMemory = false;
+  for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError())
+  {
+    outOfMemory = outOfMemory || e == GL_OUT_OF_MEMORY;
+  }
+  if (data && bytes > 0 && !outOfMemory)
   {
     glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
   }
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
-  this->BufferBytes[binding] = size;
+  return !outOfMemory;
+}
+
+void vtkHexVolumeRayCastPasses::UploadBuffer(int binding, const void* data, size_t bytes)
+{
+  AllocateBuffer(this->Buffers[binding], data, bytes);
+  this->BufferBytes[binding] = std::max<size_t>(bytes, 4);
+}
+
+int vtkHexVolumeRayCastPasses::GetMeshBlockBudget(bool resolve, Stages stages) const
+{
+  int budget = 0;
+  if (resolve)
+  {
+    budget = stages.ComputeResolve ? this->MaxComputeStorageBlocks - kComputeResolveSharedBlocks
+                                   : this->MaxFragmentStorageBlocks - kFragmentStageSharedBlocks;
+  }
+  else
+  {
+    budget = std::min(this->MaxFragmentStorageBlocks,
+               stages.GeometryBoundary ? this->MaxGeometryStorageBlocks : this->MaxVertexStorageBlocks) -
+      kFragmentStageSharedBlocks;
+  }
+  return std::max(0, budget);
+}
+
+int vtkHexVolumeRayCastPasses::GetNumberOfMeshBlocks() const
+{
+  int blocks = 0;
+  for (const MeshArray& a : this->MeshArrays)
+  {
+    blocks += static_cast<int>(a.Buffers.size());
+  }
+  return blocks;
+}
+
+size_t vtkHexVolumeRayCastPasses::GetMeshBytes() const
+{
+  size_t bytes = 0;
+  for (const MeshArray& a : this->MeshArrays)
+  {
+    for (size_t b : a.BlockBytes)
+    {
+      bytes += b;
+    }
+  }
+  return bytes;
+}
+
+size_t vtkHexVolumeRayCastPasses::GetLargestMeshBlock() const
+{
+  size_t largest = 0;
+  for (const MeshArray& a : this->MeshArrays)
+  {
+    for (size_t b : a.BlockBytes)
+    {
+      largest = std::max(largest, b);
+    }
+  }
+  return largest;
+}
+
+void vtkHexVolumeRayCastPasses::ReleaseMeshArrays()
+{
+  for (MeshArray& a : this->MeshArrays)
+  {
+    if (this->Context && !a.Buffers.empty())
+    {
+      glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
+    }
+    if (!a.Buffers.empty())
+    {
+      ++this->MeshLayoutVersion;
+    }
+    a = MeshArray();
+  }
+}
+
+bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, const void* data, size_t records,
+  size_t recordBytes, bool inResolve, long long cap, Stages stages, std::string& error)
+{
+  const long long bytes = static_cast<long long>(records * recordBytes);
+  long long limit = this->MaxStorageBlockSize;
+  if (cap > 0 && (limit <= 0 || cap < limit))
+  {
+    limit = cap;
+  }
+  // One block when it fits, as before; otherwise as many records per block as a power
+  // of two allows, so that the shader finds a record's block by a shift.
+  size_t blocks = 1;
+  int shift = 0;
+  if (limit > 0 && bytes > limit)
+  {
+    const long long fit = limit / static_cast<long long>(recordBytes);
+    if (fit < 1)
+    {
+      error = std::string("The mesh's ") + name + " are " + std::to_string(recordBytes) +
+        "-byte records, and storage blocks are limited to " + std::to_string(limit) + " bytes" +
+        (limit == cap ? " (MaximumBufferSize)." : " by this OpenGL.");
+      this->ReleaseMeshArrays();
+      return false;
+    }
+    while ((2LL << shift) <= fit)
+    {
+      ++shift;
+    }
+    const size_t perBlock = size_t(1) << shift;
+    blocks = (records + perBlock - 1) / perBlock;
+  }
+  // The blocks each pass would declare (the resolve those in it, the boundary pass
+  // all), and their binding points, against the stages' limits.
+  MeshArray& a = this->MeshArrays[array];
+  const int sharedResolve = stages.ComputeResolve ? kComputeResolveSharedBlocks : kFragmentStageSharedBlocks;
+  const std::string shared = " shared ones it declares";
+  struct Limit
+  {
+    int Pass; // 0: resolve, 1: boundary, 2: binding points
+    int Budget;
+    std::string What;
+  };
+  const Limit limits[] = {
+    { 0, this->GetMeshBlockBudget(true, stages),
+      (stages.ComputeResolve ? "GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS " + std::to_string(this->MaxComputeStorageBlocks)
+                             : "GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS " + std::to_string(this->MaxFragmentStorageBlocks)) +
+        " less the " + std::to_string(sharedResolve) + shared },
+    { 1, this->GetMeshBlockBudget(false, stages),
+      "GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS " + std::to_string(this->MaxFragmentStorageBlocks) + " and " +
+        (stages.GeometryBoundary ? "GL_MAX_GEOMETRY_SHADER_STORAGE_BLOCKS " + std::to_string(this->MaxGeometryStorageBlocks)
+                                 : "GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS " + std::to_string(this->MaxVertexStorageBlocks)) +
+        " less the " + std::to_string(kFragmentStageSharedBlocks) + shared },
+    { 2, this->MaxStorageBindings - static_cast<int>(NumberOfBindings),
+      "GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS " + std::to_string(this->MaxStorageBindings) + " less the " +
+        std::to_string(static_cast<int>(NumberOfBindings)) + " shared ones" },
+  };
+  const char* passNames[] = { "resolve pass", "boundary pass", "passes" };
+  for (const Limit& l : limits)
+  {
+    if (l.Pass == 0 && !inResolve)
+    {
+      continue;
+    }
+    long long needed = static_cast<long long>(blocks);
+    for (int i = 0; i < kMaxMeshArrays; ++i)
+    {
+      if (i != array && (l.Pass != 0 || this->MeshArrays[i].InResolve))
+      {
+        needed += static_cast<long long>(this->MeshArrays[i].Buffers.size());
+      }
+    }
+    if (needed > l.Budget)
+    {
+      error = std::string("The mesh needs ") + std::to_string(needed) + " storage blocks of at most " +
+        std::to_string(limit) + " bytes in the " + passNames[l.Pass] + " (its " + name + " take " +
+        std::to_string(bytes) + " bytes, in " + std::to_string(blocks) + "); this OpenGL lets it bind " +
+        std::to_string(std::max(l.Budget, 0)) + " (" + l.What + ")" +
+        (limit == cap ? "; MaximumBufferSize is " + std::to_string(cap) + "." : ".");
+      this->ReleaseMeshArrays();
+      return false;
+    }
+  }
+  const long long total = static_cast<long long>(this->GetMeshBytes()) + bytes;
+  if (this->DedicatedMemory > 0 && total > this->DedicatedMemory)
+  {
+    error = "The mesh needs " + std::to_string(total) + " bytes of GPU memory; this GPU has " +
+      std::to_string(this->DedicatedMemory) + ".";
+    this->ReleaseMeshArrays();
+    return false;
+  }
+  if (blocks != a.Buffers.size() || shift != a.Shift)
+  {
+    ++this->MeshLayoutVersion; // other binding points or another shift: another variant
+    if (this->Context && !a.Buffers.empty())
+    {
+      glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
+    }
+    a.Buffers.assign(blocks, 0u);
+    a.BlockBytes.assign(blocks, 0);
+    a.Shift = shift;
+  }
+  a.InResolve = inResolve;
+  const size_t perBlock = blocks > 1 ? size_t(1) << shift : records;
+  for (size_t k = 0; k < blocks; ++k)
+  {
+    const size_t first = k * perBlock;
+    const size_t n = std::min(perBlock, records - first);
+    const char* from = data ? static_cast<const char*>(data) + first * recordBytes : nullptr;
+    if (!AllocateBuffer(a.Buffers[k], from, n * recordBytes))
+    {
+      error = "The GPU could not allocate a " + std::to_string(n * recordBytes) + "-byte storage block of the mesh's " +
+        name + " (GL_OUT_OF_MEMORY): the mesh needs at least " + std::to_string(total) + " bytes of GPU memory.";
+      this->ReleaseMeshArrays();
+      return false;
+    }
+    a.BlockBytes[k] = std::max<size_t>(n * recordBytes, 4);
+  }
+  return true;
+}
+
+std::string vtkHexVolumeRayCastPasses::MeshArrayDefinitions(int array, const char* name) const
+{
+  int first = NumberOfBindings;
+  for (int i = 0; i < array; ++i)
+  {
+    first += static_cast<int>(this->MeshArrays[i].Buffers.size());
+  }
+  const MeshArray& a = this->MeshArrays[array];
+  const std::string prefix = std::string("HV_") + name;
+  return Define((prefix + "_BINDING").c_str(), first) +
+    Define((prefix + "_BLOCKS").c_str(), static_cast<long long>(std::max<size_t>(a.Buffers.size(), 1))) +
+    Define((prefix + "_SHIFT").c_str(), a.Buffers.size() > 1 ? a.Shift : 0);
 }
 
 void vtkHexVolumeRayCastPasses::Upload(int binding, const void* data, size_t bytes)
@@ -425,12 +659,21 @@ void vtkHexVolumeRayCastPasses::BindBuffers()
   {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, this->Buffers[b]);
   }
+  GLuint binding = NumberOfBindings;
+  for (const MeshArray& a : this->MeshArrays)
+  {
+    for (GLuint buffer : a.Buffers)
+    {
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding++, buffer);
+    }
+  }
   glBindImageTexture(0, this->HeadTexture, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
 }
 
 void vtkHexVolumeRayCastPasses::UnbindBuffers()
 {
-  for (int b = 0; b < NumberOfBindings; ++b)
+  const int bindings = NumberOfBindings + this->GetNumberOfMeshBlocks();
+  for (int b = 0; b < bindings; ++b)
   {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, 0);
   }
@@ -921,6 +1164,7 @@ void vtkHexVolumeRayCastPasses::Release()
   }
   this->Programs.clear();
   this->Composite = nullptr;
+  this->ReleaseMeshArrays();
   if (this->Context)
   {
     for (GLuint b : this->Buffers)
@@ -977,22 +1221,6 @@ std::string vtkHexVolumeRayCastPasses::NoScalarsMessage(int arrayAccessMode, con
   return message + ".";
 }
 
-bool vtkHexVolumeRayCastPasses::FitsStorageBlock(size_t bytes, long long cap, long long cells, std::string& error) const
-{
-  const long long size = static_cast<long long>(bytes);
-  const long long gl = this->MaxStorageBlockSize;
-  if ((gl <= 0 || size <= gl) && (cap <= 0 || size <= cap))
-  {
-    return true;
-  }
-  const bool byCap = cap > 0 && (gl <= 0 || cap < gl);
-  error = "The mesh needs a " + std::to_string(size) + "-byte shader storage buffer; " +
-    (byCap ? "MaximumBufferSize allows " + std::to_string(cap)
-           : "this OpenGL allows " + std::to_string(gl)) +
-    " (" + std::to_string(cells) + " cells are too many for one pass).";
-  return false;
-}
-
 std::string vtkHexVolumeRayCastPasses::ExpandShader(const char* source, const char* tag, const char* common)
 {
   std::string s = source;
@@ -1000,6 +1228,7 @@ std::string vtkHexVolumeRayCastPasses::ExpandShader(const char* source, const ch
   {
     vtkShaderProgram::Substitute(s, tag, common);
   }
+  vtkShaderProgram::Substitute(s, "//VTK::RayCastStorageCommon::Dec", vtkRayCastStorageCommon);
   vtkShaderProgram::Substitute(s, "//VTK::RayCastListCommon::Dec", vtkRayCastListCommon);
   vtkShaderProgram::Substitute(s, "//VTK::RayCastResumeCommon::Dec", vtkRayCastResumeCommon);
   vtkShaderProgram::Substitute(s, "//VTK::HexVolumeNumerics::Dec", vtkHexVolumeNumericsGLSL);

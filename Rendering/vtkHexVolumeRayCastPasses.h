@@ -40,6 +40,7 @@
 #include <map>        // For the program cache
 #include <memory>     // For the resource callback
 #include <string>     // For the sources
+#include <vector>     // For the mesh arrays
 
 class vtkOpenGLFramebufferObject;
 class vtkOpenGLRenderWindow;
@@ -53,21 +54,37 @@ class vtkWindow;
 class vtkHexVolumeRayCastPasses
 {
 public:
-  /// Shader storage binding points. A mapper's mesh data takes MeshBinding0 + 0..3
-  /// (its own names for them are #defined by the mapper); the others are shared.
+  /// Shader storage binding points shared by the passes. A mapper's mesh arrays
+  /// (UploadMeshArray) take the bindings from NumberOfBindings on, one per storage block.
   enum Binding
   {
-    MeshBinding0 = 0,
-    TransferFunctionBinding = 4,
-    PsiBinding = 5,
-    BoundaryBinding = 6,
-    FragmentsBinding = 7,
-    CountersBinding = 8,
-    TableBinding = 9, // a table built from the transfer function (control points, ...)
-    RayStateBinding = 10,      // resumable resolve: the suspended rays' state,
-    ActiveRaysInBinding = 11,  // the rays a dispatch resumes,
-    ActiveRaysOutBinding = 12, // and those it suspends
+    TransferFunctionBinding = 0,
+    PsiBinding,
+    FragmentsBinding,
+    CountersBinding,
+    TableBinding,         // a table built from the transfer function (control points, ...)
+    RayStateBinding,      // resumable resolve: the suspended rays' state,
+    ActiveRaysInBinding,  // the rays a dispatch resumes,
+    ActiveRaysOutBinding, // and those it suspends
     NumberOfBindings
+  };
+
+  /// Mesh arrays a mapper may have (points, cells, neighbours, boundary, scalars, ...).
+  static constexpr int kMaxMeshArrays = 6;
+  /// Shared blocks a pass's shaders declare besides the mesh arrays (a std430 block
+  /// counts against its stage's GL_MAX_*_SHADER_STORAGE_BLOCKS whether it is read or
+  /// not): the compute resolve all of the above, the fragment resolve and the boundary
+  /// pass all but the three ray-state buffers. What is left of a stage's limit is what
+  /// the mesh arrays it declares may take.
+  static constexpr int kComputeResolveSharedBlocks = NumberOfBindings;
+  static constexpr int kFragmentStageSharedBlocks = NumberOfBindings - 3;
+
+  /// The stages a mapper's passes run in: a compute resolve (else a fragment one), and
+  /// a boundary pass that reads the mesh in a geometry shader (else in a vertex shader).
+  struct Stages
+  {
+    bool ComputeResolve;
+    bool GeometryBoundary;
   };
 
   /// The OpenGL version every pass needs (shader storage buffers, image atomics).
@@ -202,11 +219,39 @@ public:
   long long GetMaxStorageBlockSize() const { return this->MaxStorageBlockSize; }
 
   /**
-   * Whether a mesh buffer of `bytes` fits: within this OpenGL's storage-block limit and
-   * within `cap` bytes when cap > 0 (a mapper's MaximumBufferSize). Otherwise false,
-   * with a message naming both sizes and the number of cells.
+   * Upload mesh array `array` (0 .. kMaxMeshArrays - 1): `records` records of
+   * `recordBytes` bytes, a record being what a shader reads together (a point, a cell's
+   * ids). The boundary pass's shaders declare every mesh array, the resolve's those
+   * with `inResolve` (the others are left out of it with HV_RESOLVE_PASS). An array
+   * within the storage-block limit (this OpenGL's GL_MAX_SHADER_STORAGE_BLOCK_SIZE,
+   * and `cap` bytes when cap > 0) is one block, as before; a larger one is split into
+   * blocks of 2^shift records, the largest power of two that fits, bound at
+   * consecutive binding points. The arrays' blocks are bound in the order of the
+   * arrays from NumberOfBindings on; MeshArrayDefinitions() tells a shader where.
+   * Refused (false, every mesh array released, `error` naming the sizes) when the
+   * blocks a pass declares would be more than its stages allow
+   * (GL_MAX_*_SHADER_STORAGE_BLOCKS, less the shared blocks), when all of them would
+   * need more binding points than the context has, or when the GPU cannot allocate them.
    */
-  bool FitsStorageBlock(size_t bytes, long long cap, long long cells, std::string& error) const;
+  bool UploadMeshArray(int array, const char* name, const void* data, size_t records, size_t recordBytes,
+    bool inResolve, long long cap, Stages stages, std::string& error);
+  /// Release every mesh array (a mapper about to upload a new mesh).
+  void ReleaseMeshArrays();
+  /// "#define HV_<name>_BINDING first binding, _BLOCKS block count, _SHIFT log2 of the
+  /// records per block (0 for a single block)".
+  std::string MeshArrayDefinitions(int array, const char* name) const;
+  int GetMeshArrayBlocks(int array) const { return static_cast<int>(this->MeshArrays[array].Buffers.size()); }
+  /// Storage blocks of all mesh arrays, the bytes they hold and the largest block.
+  int GetNumberOfMeshBlocks() const;
+  size_t GetMeshBytes() const;
+  size_t GetLargestMeshBlock() const;
+  bool HasMeshArrays() const { return this->GetNumberOfMeshBlocks() > 0; }
+  /// Changes whenever a mesh array's block count or block size changes: the binding
+  /// points and shift constants of the shaders, hence their variant.
+  unsigned long GetMeshLayoutVersion() const { return this->MeshLayoutVersion; }
+  /// Storage blocks the mesh arrays the resolve declares may take (`resolve`), or
+  /// those of the boundary pass (every mesh array).
+  int GetMeshBlockBudget(bool resolve, Stages stages) const;
 
   /// Upload `bytes` bytes to the storage buffer of a binding (any but the fragments
   /// and the counters, which are the passes' own).
@@ -297,12 +342,23 @@ private:
   void BindBuffers();
   void UnbindBuffers();
   void UploadBuffer(int binding, const void* data, size_t bytes);
+  static bool AllocateBuffer(unsigned int& buffer, const void* data, size_t bytes);
+
+  struct MeshArray
+  {
+    std::vector<unsigned int> Buffers; // one per storage block
+    std::vector<size_t> BlockBytes;
+    int Shift = 0; // log2 of the records per block when split
+    bool InResolve = false;
+  };
 
   vtkWeakPointer<vtkOpenGLRenderWindow> Context;
   std::unique_ptr<ResourceCallback> Callback;
   std::map<std::string, ProgramPair> Programs; // owned by the window's shader cache
   unsigned int Buffers[NumberOfBindings] = {};
   size_t BufferBytes[NumberOfBindings] = {};
+  MeshArray MeshArrays[kMaxMeshArrays];
+  unsigned long MeshLayoutVersion = 0;
   unsigned int HeadTexture = 0;
   int HeadSize[2] = { 0, 0 };
   unsigned int ResultTexture = 0; // resumable resolve: the finished rays, rgba32f
@@ -317,6 +373,12 @@ private:
   vtkSmartPointer<vtkOpenGLFramebufferObject> DepthFramebuffer;
   int DepthSize[2] = { 0, 0 };
   long long MaxStorageBlockSize = 0;
+  int MaxStorageBindings = 0;       // GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS
+  int MaxComputeStorageBlocks = 0;  // GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS
+  int MaxFragmentStorageBlocks = 0; // GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS
+  int MaxVertexStorageBlocks = 0;   // GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS
+  int MaxGeometryStorageBlocks = 0; // GL_MAX_GEOMETRY_SHADER_STORAGE_BLOCKS
+  long long DedicatedMemory = 0;    // bytes, where the driver says (GL_NVX_gpu_memory_info)
   long long FragmentCapacity = 0;
   bool Supported = false;
   std::string SupportError;

@@ -32,13 +32,15 @@ using Passes = vtkHexVolumeRayCastPasses;
 
 namespace
 {
-// The mesh's storage buffers (vtkHexahedralRayCastCommon.glsl), after the shared ones.
-enum Binding
+// The mesh's arrays (vtkHexahedralRayCastCommon.glsl), bound after the shared buffers
+// in this order, each in as many storage blocks as it needs.
+enum MeshArray
 {
-  PointsBinding = Passes::MeshBinding0,
-  CellsBinding,
-  NeighborsBinding,
-  ScalarsBinding
+  PointsArray = 0,
+  CellsArray,
+  NeighborsArray,
+  BoundaryArray,
+  ScalarsArray
 };
 
 // A cell's facts, prepared at upload so that no step of the walk recomputes them: 4 bits
@@ -114,6 +116,7 @@ public:
   std::string Definitions;
   int DefinedMethod = -1;
   int DefinedOrder = -1;
+  unsigned long DefinedLayout = 0;
 };
 
 vtkStandardNewMacro(vtkHexahedralRayCastMapper);
@@ -198,17 +201,18 @@ bool vtkHexahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
       }
     }
   }
-  const size_t largest =
-    std::max(std::max(cellData.size(), neighborData.size()), std::max(pointData.size(), boundary.size())) * 4;
-  if (!this->CheckBufferSize(largest, numCells))
+  // The previous mesh's arrays (its scalars too) go first: they must not count against
+  // the binding budget of this one, nor hold memory while it is uploaded.
+  this->GetPasses().ReleaseMeshArrays();
+  if (!this->UploadMeshArray(PointsArray, "points", pointData.data(), pointData.size() / 3, 3 * sizeof(float), true) ||
+    !this->UploadMeshArray(CellsArray, "cells", cellData.data(), cellData.size() / 8, 8 * sizeof(uint32_t), true) ||
+    !this->UploadMeshArray(NeighborsArray, "neighbours", neighborData.data(), neighborData.size() / 6,
+      6 * sizeof(int32_t), true) ||
+    !this->UploadMeshArray(BoundaryArray, "boundary faces", boundary.data(), boundary.size(), sizeof(uint32_t),
+      false))
   {
     return false;
   }
-  Passes& gl = this->GetPasses();
-  gl.Upload(PointsBinding, pointData.data(), pointData.size() * sizeof(float));
-  gl.Upload(CellsBinding, cellData.data(), cellData.size() * sizeof(uint32_t));
-  gl.Upload(NeighborsBinding, neighborData.data(), neighborData.size() * sizeof(int32_t));
-  gl.Upload(Passes::BoundaryBinding, boundary.data(), boundary.size() * sizeof(uint32_t));
   this->Impl->NumberOfBoundaryFaces = static_cast<vtkIdType>(boundary.size());
   this->NumberOfCells = numCells;
   return true;
@@ -226,8 +230,8 @@ bool vtkHexahedralRayCastMapper::UploadScalars(vtkDataArray* array, int associat
   const std::vector<double>& scalars = mesh->GetScalars();
   std::vector<float> scalarData(scalars.size());
   std::transform(scalars.begin(), scalars.end(), scalarData.begin(), [this](double s) { return this->MapScalar(s); });
-  this->GetPasses().Upload(ScalarsBinding, scalarData.data(), scalarData.size() * sizeof(float));
-  return true;
+  return this->UploadMeshArray(
+    ScalarsArray, "scalars", scalarData.data(), scalarData.size(), sizeof(float), true);
 }
 
 // Empty space: one bit per cell, set when the transfer function gives the cell's scalar
@@ -276,15 +280,18 @@ void vtkHexahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* tra
 std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
 {
   Internals& impl = *this->Impl;
-  if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder)
+  const unsigned long layout = this->GetMeshLayoutVersion();
+  if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder &&
+    impl.DefinedLayout == layout)
   {
     return impl.Definitions;
   }
   std::string d;
-  d += Passes::Define("HV_POINTS_BINDING", PointsBinding);
-  d += Passes::Define("HV_CELLS_BINDING", CellsBinding);
-  d += Passes::Define("HV_NEIGHBORS_BINDING", NeighborsBinding);
-  d += Passes::Define("HV_SCALARS_BINDING", ScalarsBinding);
+  d += this->MeshArrayDefinitions(PointsArray, "POINTS");
+  d += this->MeshArrayDefinitions(CellsArray, "CELLS");
+  d += this->MeshArrayDefinitions(NeighborsArray, "NEIGHBORS");
+  d += this->MeshArrayDefinitions(BoundaryArray, "BOUNDARY");
+  d += this->MeshArrayDefinitions(ScalarsArray, "SCALARS");
   d += Passes::Define("HV_VISIBLE_CELLS_BINDING", Passes::TableBinding);
   d += Passes::Define("HV_INVERTED_BIT", HexLiteral(kInvertedBit));
   d += Passes::Define("HV_DEGENERATE_BIT", HexLiteral(kDegenerateBit));
@@ -306,6 +313,7 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   impl.Definitions = d;
   impl.DefinedMethod = this->IntegrationMethod;
   impl.DefinedOrder = this->QuadratureOrder;
+  impl.DefinedLayout = layout;
   return d;
 }
 

@@ -112,15 +112,28 @@ double vtkMeshRayCastMapper::GetUploadedBytesPerCell() const
   return this->NumberOfCells > 0 ? double(this->UploadedBytes) / double(this->NumberOfCells) : 0.0;
 }
 
-bool vtkMeshRayCastMapper::CheckBufferSize(size_t bytes, vtkIdType cells)
+bool vtkMeshRayCastMapper::UploadMeshArray(
+  int array, const char* name, const void* data, size_t records, size_t recordBytes, bool inResolve)
 {
   std::string error;
-  if (this->Base->GL.FitsStorageBlock(bytes, this->MaximumBufferSize, cells, error))
+  const Passes::Stages stages{ !this->Base->Shaders.ResolveCS.empty(), !this->Base->Shaders.BoundaryGS.empty() };
+  if (this->Base->GL.UploadMeshArray(
+        array, name, data, records, recordBytes, inResolve, this->MaximumBufferSize, stages, error))
   {
     return true;
   }
   vtkErrorMacro(<< error);
   return false;
+}
+
+std::string vtkMeshRayCastMapper::MeshArrayDefinitions(int array, const char* name) const
+{
+  return this->Base->GL.MeshArrayDefinitions(array, name);
+}
+
+unsigned long vtkMeshRayCastMapper::GetMeshLayoutVersion() const
+{
+  return this->Base->GL.GetMeshLayoutVersion();
 }
 
 void vtkMeshRayCastMapper::SetScalarRange(double lo, double hi)
@@ -174,7 +187,7 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro(<< error);
     return false;
   }
-  if (!b.GL.HasBuffer(Passes::BoundaryBinding))
+  if (!b.GL.HasMeshArrays())
   {
     b.Invalidate();
   }
@@ -242,12 +255,9 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     b.TablesValid = false; // the tables made from the scalars and the function
     ++this->ScalarUploadCount;
   }
-  this->UploadedBytes = 0;
-  for (int binding = Passes::MeshBinding0; binding < Passes::TransferFunctionBinding; ++binding)
-  {
-    this->UploadedBytes += static_cast<vtkIdType>(b.GL.GetBytes(binding));
-  }
-  this->UploadedBytes += static_cast<vtkIdType>(b.GL.GetBytes(Passes::BoundaryBinding));
+  this->UploadedBytes = static_cast<vtkIdType>(b.GL.GetMeshBytes());
+  this->NumberOfStorageBlocks = b.GL.GetNumberOfMeshBlocks();
+  this->LargestStorageBlock = static_cast<vtkIdType>(b.GL.GetLargestMeshBlock());
 
   // 3. Transfer function: rebuilt when the property changed, uploaded when the table did.
   if (b.Property != property || b.PropertyTime != property->GetMTime())
@@ -403,6 +413,8 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfCells: " << this->NumberOfCells << "\n";
   os << indent << "UploadedBytes: " << this->UploadedBytes << " (" << this->GetUploadedBytesPerCell()
      << " per cell)\n";
+  os << indent << "NumberOfStorageBlocks: " << this->NumberOfStorageBlocks << " (largest "
+     << this->LargestStorageBlock << " bytes)\n";
   os << indent << "GeometryUploadCount: " << this->GeometryUploadCount << "\n";
   os << indent << "ScalarUploadCount: " << this->ScalarUploadCount << "\n";
   os << indent << "TransferFunctionUploadCount: " << this->TransferFunctionUploadCount << "\n";

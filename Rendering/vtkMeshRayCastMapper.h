@@ -54,8 +54,16 @@ public:
   ///@}
 
   ///@{
-  /// Largest GPU buffer the mesh may take, in bytes (default 0: OpenGL's own limit).
-  /// A mesh that needs more is refused with an error, not drawn.
+  /**
+   * Largest shader storage block a mesh array may take, in bytes (default 0: OpenGL's
+   * own limit, GL_MAX_SHADER_STORAGE_BLOCK_SIZE). A larger array (points, cells,
+   * neighbours, scalars, ...) is split over several blocks, each bound at a binding
+   * point of its own; the shaders read it through the same functions. A mesh is
+   * refused, with an error naming the sizes, only when its blocks need more than the
+   * resolve pass can bind (GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS or
+   * GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS, GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS) or
+   * more memory than the GPU has.
+   */
   vtkSetClampMacro(MaximumBufferSize, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(MaximumBufferSize, vtkIdType);
   ///@}
@@ -153,6 +161,10 @@ public:
 
   /// Bytes of mesh data resident on the GPU (the mesh and its scalars; not the tables).
   vtkGetMacro(UploadedBytes, vtkIdType);
+  /// Shader storage blocks the mesh data takes (one per array unless split, see
+  /// MaximumBufferSize), and the size of the largest, in bytes.
+  vtkGetMacro(NumberOfStorageBlocks, int);
+  vtkGetMacro(LargestStorageBlock, vtkIdType);
   /// Cells in the uploaded mesh (hexahedra, or tetrahedra).
   vtkGetMacro(NumberOfCells, vtkIdType);
   /// UploadedBytes per cell.
@@ -258,9 +270,21 @@ protected:
     const std::string& resolveCS = std::string());
   /// The passes, for uploads (binding points of vtkHexVolumeRayCastPasses).
   vtkHexVolumeRayCastPasses& GetPasses();
-  /// Whether a buffer of `bytes` fits (GL limit and MaximumBufferSize); an error
-  /// message naming both sizes otherwise.
-  bool CheckBufferSize(size_t bytes, vtkIdType cells);
+  /**
+   * Upload mesh array `array` of the subclass (0 .. vtkHexVolumeRayCastPasses::
+   * kMaxMeshArrays - 1; `name` for messages): `records` records of `recordBytes`
+   * bytes, declared by the resolve's shader too when `inResolve` (see
+   * vtkHexVolumeRayCastPasses::UploadMeshArray), split over storage blocks as
+   * MaximumBufferSize and the GL limits ask. False,
+   * after an error naming the sizes, when the mesh cannot be bound or held; then every
+   * mesh array is released. Shaders find the array with MeshArrayDefinitions().
+   */
+  bool UploadMeshArray(
+    int array, const char* name, const void* data, size_t records, size_t recordBytes, bool inResolve);
+  /// The HV_<name>_BINDING, _BLOCKS and _SHIFT definitions of a mesh array.
+  std::string MeshArrayDefinitions(int array, const char* name) const;
+  /// Changes when a mesh array's blocks change (new definitions, hence a new variant).
+  unsigned long GetMeshLayoutVersion() const;
   /// Set the range the scalars are mapped from (the nodes follow: re-uploaded when it moves).
   void SetScalarRange(double lo, double hi);
   /// (s - origin) * scale, in double, rounded to float once.
@@ -286,6 +310,8 @@ protected:
   int TransferFunctionUploadCount = 0;
   int PsiTableUploadCount = 0;
   vtkIdType UploadedBytes = 0;
+  int NumberOfStorageBlocks = 0;
+  vtkIdType LargestStorageBlock = 0;
   vtkIdType NumberOfCells = 0;
   vtkIdType LastNumberOfCrossings = 0;
   vtkIdType LastNumberOfLostRays = 0;

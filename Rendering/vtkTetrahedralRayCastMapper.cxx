@@ -26,12 +26,14 @@ using Passes = vtkHexVolumeRayCastPasses;
 
 namespace
 {
-// The mesh's storage buffers (vtkTetrahedralRayCastCommon.glsl), after the shared ones.
-enum Binding
+// The mesh's arrays (vtkTetrahedralRayCastCommon.glsl), bound after the shared buffers
+// in this order, each in as many storage blocks as it needs.
+enum MeshArray
 {
-  PlanesBinding = Passes::MeshBinding0,
-  NeighborsBinding,
-  FieldBinding
+  PlanesArray = 0,
+  NeighborsArray,
+  BoundaryArray,
+  FieldArray
 };
 
 std::string ExpandShader(const char* source)
@@ -86,18 +88,22 @@ bool vtkTetrahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   {
     return false;
   }
-  // The field (4 floats per tetrahedron) goes up with the scalars; planes are the largest.
+  // The field (4 floats per tetrahedron) goes up with the scalars. The previous mesh's
+  // arrays go first: they must not count against this one's binding budget.
   const std::vector<float>& planes = mesh->GetPlanes();
   const std::vector<int32_t>& neighbors = mesh->GetNeighbors();
   const std::vector<float>& boundary = mesh->GetBoundaryFaces();
-  if (!this->CheckBufferSize(std::max(planes.size(), boundary.size()) * sizeof(float), mesh->GetNumberOfTetrahedra()))
+  constexpr size_t boundaryWords = vtkTetrahedralMesh::kBoundaryWords;
+  this->GetPasses().ReleaseMeshArrays();
+  if (!this->UploadMeshArray(PlanesArray, "planes", planes.data(), planes.size() / 16, 16 * sizeof(float),
+        true) ||
+    !this->UploadMeshArray(NeighborsArray, "neighbours", neighbors.data(), neighbors.size() / 4,
+      4 * sizeof(int32_t), true) ||
+    !this->UploadMeshArray(BoundaryArray, "boundary faces", boundary.data(), boundary.size() / boundaryWords,
+      boundaryWords * sizeof(float), false))
   {
     return false;
   }
-  Passes& gl = this->GetPasses();
-  gl.Upload(PlanesBinding, planes.data(), planes.size() * sizeof(float));
-  gl.Upload(NeighborsBinding, neighbors.data(), neighbors.size() * sizeof(int32_t));
-  gl.Upload(Passes::BoundaryBinding, boundary.data(), boundary.size() * sizeof(float));
   this->NumberOfCells = mesh->GetNumberOfTetrahedra();
   return true;
 }
@@ -122,8 +128,8 @@ bool vtkTetrahedralRayCastMapper::UploadScalars(vtkDataArray* array, int associa
     }
     mapped[i + 3] = static_cast<float>((field[i + 3] - origin) * scale);
   }
-  this->GetPasses().Upload(FieldBinding, mapped.data(), mapped.size() * sizeof(float));
-  return true;
+  return this->UploadMeshArray(
+    FieldArray, "field", mapped.data(), mapped.size() / 4, 4 * sizeof(float), true);
 }
 
 void vtkTetrahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* transferFunction)
@@ -137,9 +143,10 @@ void vtkTetrahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* tr
 std::string vtkTetrahedralRayCastMapper::GetShaderDefinitions()
 {
   std::string d;
-  d += Passes::Define("HV_PLANES_BINDING", PlanesBinding);
-  d += Passes::Define("HV_NEIGHBORS_BINDING", NeighborsBinding);
-  d += Passes::Define("HV_FIELD_BINDING", FieldBinding);
+  d += this->MeshArrayDefinitions(PlanesArray, "PLANES");
+  d += this->MeshArrayDefinitions(NeighborsArray, "NEIGHBORS");
+  d += this->MeshArrayDefinitions(BoundaryArray, "BOUNDARY");
+  d += this->MeshArrayDefinitions(FieldArray, "FIELD");
   d += Passes::Define("HV_BOUNDARY_WORDS", vtkTetrahedralMesh::kBoundaryWords);
   return d;
 }

@@ -44,7 +44,7 @@ set(_hv_shader_headers)
 foreach (_hv_shader IN ITEMS
     vtkHexahedralRayCastBoundaryFS vtkHexahedralRayCastBoundaryGS vtkHexahedralRayCastBoundaryVS
     vtkHexahedralRayCastCommon vtkHexahedralRayCastResolveCS vtkHexahedralRayCastResolveVS
-    vtkRayCastCompositeFS vtkRayCastListCommon vtkRayCastResumeCommon vtkTetrahedralRayCastBoundaryFS vtkTetrahedralRayCastBoundaryVS
+    vtkRayCastCompositeFS vtkRayCastListCommon vtkRayCastResumeCommon vtkRayCastStorageCommon vtkTetrahedralRayCastBoundaryFS vtkTetrahedralRayCastBoundaryVS
     vtkTetrahedralRayCastCommon vtkTetrahedralRayCastResolveFS vtkRegularGridRayCastFS)
   vtk_encode_string(
     INPUT         "${_hv_root}/Rendering/glsl/${_hv_shader}.glsl"

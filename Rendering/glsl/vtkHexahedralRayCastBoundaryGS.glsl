@@ -28,15 +28,15 @@ void EmitTriangle(vec4 a, vec4 b, vec4 c, uint cellFace)
 
 void main()
 {
-  uint cellFace = BoundaryFaces[vBoundaryFace[0]];
+  uint cellFace = BoundaryFace(vBoundaryFace[0]);
   uint cell = cellFace >> 3;
   int face = int(cellFace & 7u);
   vec4 p[4];
   bool inFront = true;
   for (int k = 0; k < 4; ++k)
   {
-    uint id = Cells[8u * cell + uint(kHexFaces[4 * face + k])] & HV_ID_MASK;
-    p[k] = ModelToNDC * vec4(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u], 1.0);
+    uint id = CellWord(cell, uint(kHexFaces[4 * face + k])) & HV_ID_MASK;
+    p[k] = ModelToNDC * vec4(PointAt(id), 1.0);
     inFront = inFront && p[k].w > 0.0;
   }
   if (!inFront)

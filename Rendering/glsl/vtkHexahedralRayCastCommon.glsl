@@ -1,8 +1,15 @@
 // Declarations shared by the passes of vtkHexahedralRayCastMapper. The HV_ names are
 // #defined by the mapper (binding points, flag bits, compiled features).
 // Mesh data (uploaded once, std430 shader storage), model coordinates relative to the
-// mesh centre:
+// mesh centre. Each array is HV_<NAME>_BLOCKS storage blocks: one, unless it is larger
+// than a block may be (vtkHexVolumeRayCastPasses::UploadMeshArray); the shaders read it
+// through the functions below (PointAt, CellWord, NeighborWord, ScalarAt, BoundaryFace).
+//VTK::RayCastStorageCommon::Dec
+#if HV_POINTS_BLOCKS == 1
 layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float Points[]; };
+#else
+layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float Points[]; } PointsBlocks[HV_POINTS_BLOCKS];
+#endif
 // 8 point ids per cell (the low HV_ID_BITS of each word); the top bits of the 8 words
 // are the cell's facts, prepared at upload (word k gives bits 4k..4k+3 of Cell.Code):
 // for face f < 6 (word f) the first corner of its canonical order (2 bits), whether
@@ -10,13 +17,105 @@ layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float
 // repeated corner (HV_FACE_REPEATED_CORNER); then HV_INVERTED_BIT (left-handed
 // ordering), HV_DEGENERATE_BIT (no volume) and HV_COLLAPSED_BIT (an edge collapsed: a
 // wedge, pyramid or tetrahedron written as a hexahedron).
+#if HV_CELLS_BLOCKS == 1
 layout(std430, binding = HV_CELLS_BINDING) readonly buffer CellsBuffer { uint Cells[]; };
+#else
+layout(std430, binding = HV_CELLS_BINDING) readonly buffer CellsBuffer { uint Cells[]; } CellsBlocks[HV_CELLS_BLOCKS];
+#endif
 // 6 per cell: (neighbour << 3) | neighbour's face, or -1 on the boundary.
+#if HV_NEIGHBORS_BLOCKS == 1
 layout(std430, binding = HV_NEIGHBORS_BINDING) readonly buffer NeighborsBuffer { int Neighbors[]; };
+#else
+layout(std430, binding = HV_NEIGHBORS_BINDING) readonly buffer NeighborsBuffer { int Neighbors[]; } NeighborsBlocks[HV_NEIGHBORS_BLOCKS];
+#endif
+#if HV_SCALARS_BLOCKS == 1
 layout(std430, binding = HV_SCALARS_BINDING) readonly buffer ScalarsBuffer { float Scalars[]; };
+#else
+layout(std430, binding = HV_SCALARS_BINDING) readonly buffer ScalarsBuffer { float Scalars[]; } ScalarsBlocks[HV_SCALARS_BLOCKS];
+#endif
+// (cell << 3) | face per boundary face; the boundary pass's only (a declared std430
+// block counts against the stage's block limit, read or not).
+#ifndef HV_RESOLVE_PASS
+#if HV_BOUNDARY_BLOCKS == 1
+layout(std430, binding = HV_BOUNDARY_BINDING) readonly buffer BoundaryBuffer { uint BoundaryFaces[]; };
+#else
+layout(std430, binding = HV_BOUNDARY_BINDING) readonly buffer BoundaryBuffer { uint BoundaryFaces[]; } BoundaryBlocks[HV_BOUNDARY_BLOCKS];
+#endif
+#endif
+
+vec3 PointAt(uint id)
+{
+#if HV_POINTS_BLOCKS == 1
+  return vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
+#else
+  vec3 x = vec3(0.0);
+  HV_SPLIT_BEGIN(HV_POINTS_BLOCKS, HV_POINTS_SHIFT, 3u, id)
+  x = vec3(PointsBlocks[hvK].Points[hvOffset], PointsBlocks[hvK].Points[hvOffset + 1u],
+    PointsBlocks[hvK].Points[hvOffset + 2u]);
+  HV_SPLIT_END
+  return x;
+#endif
+}
+
+// Word k of cell `cell` (its k-th point id and facts).
+uint CellWord(uint cell, uint k)
+{
+#if HV_CELLS_BLOCKS == 1
+  return Cells[8u * cell + k];
+#else
+  uint word = 0u;
+  HV_SPLIT_BEGIN(HV_CELLS_BLOCKS, HV_CELLS_SHIFT, 8u, cell)
+  word = CellsBlocks[hvK].Cells[hvOffset + k];
+  HV_SPLIT_END
+  return word;
+#endif
+}
+
+// The neighbour of cell `cell` across face `face`.
+int NeighborWord(uint cell, uint face)
+{
+#if HV_NEIGHBORS_BLOCKS == 1
+  return Neighbors[6u * cell + face];
+#else
+  int word = -1;
+  HV_SPLIT_BEGIN(HV_NEIGHBORS_BLOCKS, HV_NEIGHBORS_SHIFT, 6u, cell)
+  word = NeighborsBlocks[hvK].Neighbors[hvOffset + face];
+  HV_SPLIT_END
+  return word;
+#endif
+}
+
+// The scalar of point (or cell, with CellScalars) `i`.
+float ScalarAt(uint i)
+{
+#if HV_SCALARS_BLOCKS == 1
+  return Scalars[i];
+#else
+  float s = 0.0;
+  HV_SPLIT_BEGIN(HV_SCALARS_BLOCKS, HV_SCALARS_SHIFT, 1u, i)
+  s = ScalarsBlocks[hvK].Scalars[hvOffset];
+  HV_SPLIT_END
+  return s;
+#endif
+}
+
+#ifndef HV_RESOLVE_PASS
+uint BoundaryFace(uint i)
+{
+#if HV_BOUNDARY_BLOCKS == 1
+  return BoundaryFaces[i];
+#else
+  uint word = 0u;
+  HV_SPLIT_BEGIN(HV_BOUNDARY_BLOCKS, HV_BOUNDARY_SHIFT, 1u, i)
+  word = BoundaryBlocks[hvK].BoundaryFaces[hvOffset];
+  HV_SPLIT_END
+  return word;
+#endif
+}
+#endif
+
 layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
 layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
-layout(std430, binding = HV_BOUNDARY_BINDING) readonly buffer BoundaryBuffer { uint BoundaryFaces[]; };
 // One bit per cell: the transfer function gives its scalar range some extinction
 // (vtkHexahedralRayCastMapper::UploadTables). Without it the cell is empty space.
 layout(std430, binding = HV_VISIBLE_CELLS_BINDING) readonly buffer VisibleCellsBuffer { uint VisibleCells[]; };
@@ -49,11 +148,11 @@ Cell LoadCell(uint cell)
   c.Code = 0u;
   for (int k = 0; k < 8; ++k)
   {
-    uint word = Cells[8u * cell + uint(k)];
+    uint word = CellWord(cell, uint(k));
     uint id = word & HV_ID_MASK;
     c.Code |= (word >> HV_ID_BITS) << (4 * k);
     c.Ids[k] = id;
-    c.X[k] = vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
+    c.X[k] = PointAt(id);
   }
   c.Orientation = (c.Code & HV_DEGENERATE_BIT) != 0u ? 0.0 : ((c.Code & HV_INVERTED_BIT) != 0u ? -1.0 : 1.0);
   c.Collapsed = (c.Code & HV_COLLAPSED_BIT) != 0u;
@@ -123,10 +222,10 @@ Face LoadFace(uint cell, int face)
   vec3 x[4];
   for (int k = 0; k < 4; ++k)
   {
-    uint id = Cells[8u * cell + uint(kHexFaces[4 * face + k])] & HV_ID_MASK;
-    x[k] = vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
+    uint id = CellWord(cell, uint(kHexFaces[4 * face + k])) & HV_ID_MASK;
+    x[k] = PointAt(id);
   }
-  return MakeFace(face, Cells[8u * cell + uint(face)] >> HV_ID_BITS, x[0], x[1], x[2], x[3]);
+  return MakeFace(face, CellWord(cell, uint(face)) >> HV_ID_BITS, x[0], x[1], x[2], x[3]);
 }
 
 // The parametric point at (u, v) of a face known only at run time: only the corners'

@@ -11,6 +11,8 @@
 // ray is left. No invocation runs long enough for a driver's loop limiter or a GPU
 // watchdog to cut it off, whatever the mesh size (docs/hexahedral-ray-casting.md).
 
+// The resolve does not read the boundary faces: their blocks are not declared here.
+#define HV_RESOLVE_PASS
 //VTK::HexahedralRayCastCommon::Dec
 //VTK::RayCastResumeCommon::Dec
 
@@ -24,7 +26,7 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
 {
   if (CellScalars != 0)
   {
-    float s = Scalars[cell];
+    float s = ScalarAt(cell);
     cubic = vec4(s, 0.0, 0.0, 0.0);
     return !(isnan(s) || isinf(s));
   }
@@ -32,7 +34,7 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
   bool finite = true;
   for (int k = 0; k < 8; ++k)
   {
-    f[k] = Scalars[c.Ids[k]];
+    f[k] = ScalarAt(c.Ids[k]);
     finite = finite && !(isnan(f[k]) || isinf(f[k]));
   }
   float a[8];
@@ -371,7 +373,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     EndWalk(r, tMax, tMax);
     return;
   }
-  int neighbor = Neighbors[6u * cell + uint(face)];
+  int neighbor = NeighborWord(cell, uint(face));
   if (neighbor < 0)
   {
     EndWalk(r, t1, tMax); // left the mesh
@@ -430,7 +432,7 @@ void LocateStep(inout Ray r, uint head, vec3 o, vec3 d)
     }
     if (!failed)
     {
-      int neighbor = Neighbors[6u * r.Cell + uint(previous)];
+      int neighbor = NeighborWord(r.Cell, uint(previous));
       failed = neighbor < 0; // the ray enters the mesh in front of the origin
       if (!failed)
       {

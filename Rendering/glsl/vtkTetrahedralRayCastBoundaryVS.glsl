@@ -7,9 +7,8 @@ void main()
 {
   uint face = uint(gl_VertexID) / 3u;
   uint corner = uint(gl_VertexID) % 3u;
-  uint base = kBoundaryWords * face;
-  vCellFace = floatBitsToUint(BoundaryFaces[base]);
-  vec3 p = vec3(BoundaryFaces[base + 1u + 3u * corner], BoundaryFaces[base + 2u + 3u * corner],
-    BoundaryFaces[base + 3u + 3u * corner]);
+  vCellFace = floatBitsToUint(BoundaryWord(face, 0u));
+  vec3 p = vec3(BoundaryWord(face, 1u + 3u * corner), BoundaryWord(face, 2u + 3u * corner),
+    BoundaryWord(face, 3u + 3u * corner));
   gl_Position = ModelToNDC * vec4(p, 1.0);
 }

@@ -3,6 +3,8 @@
 // docs/tetrahedral-path.md), integrating
 // the linear scalar of each with every node it crosses.
 
+// The resolve does not read the boundary faces: their blocks are not declared here.
+#define HV_RESOLVE_PASS
 //VTK::TetrahedralRayCastCommon::Dec
 
 uniform float MinimumTransmittance;
@@ -71,7 +73,7 @@ float Traverse(uint tet, int entryFace, float t0, vec3 o, vec3 d, float worldLen
     {
       return tMax;
     }
-    int neighbor = Neighbors[4u * tet + uint(face)];
+    int neighbor = NeighborWord(tet, uint(face));
     if (neighbor < 0)
     {
       return t1;
@@ -101,7 +103,7 @@ bool LocateOrigin(uint tet, int face, float t, vec3 o, vec3 d, out uint originTe
       originTet = tet;
       return true;
     }
-    int neighbor = Neighbors[4u * tet + uint(previous)];
+    int neighbor = NeighborWord(tet, uint(previous));
     if (neighbor < 0)
     {
       return false;

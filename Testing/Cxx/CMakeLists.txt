@@ -37,6 +37,7 @@ set(hexvolume_cxx_tests
   TestLinearizedTransferFunction.cxx
   TestMeshRayCastMapperLifetime.cxx
   TestMeshRayCastMapperProfile.cxx
+  TestMeshRayCastMapperSplitBuffers.cxx
   TestPartialPreIntegration.cxx
   TestPreIntegrationTable3D.cxx
   TestReferenceClosedForms.cxx
@@ -59,7 +60,8 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperNonFiniteScalars TestHexVolumeMapperLeftHandedTwins TestHexVolumeMapperScalarRange
   TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput TestGraphicsResources
   TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces TestHexahedralRayCastMapperEmptySpace
-  TestMeshRayCastMapperProfile TestHexahedralRayCastMapperLongRays TestHexahedralRayCastMapperImageSampleDistance)
+  TestMeshRayCastMapperProfile TestHexahedralRayCastMapperLongRays TestHexahedralRayCastMapperImageSampleDistance
+  TestMeshRayCastMapperSplitBuffers)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)

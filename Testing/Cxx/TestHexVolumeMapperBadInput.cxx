@@ -4,8 +4,10 @@
 //   missing name in its text), nothing drawn;
 // - a point with a NaN coordinate: its cells are left out with a warning, the rest
 //   renders;
-// - a mesh beyond the GPU buffer limit (MaximumBufferSize): an error naming the sizes,
-//   nothing drawn, drawn again once the limit is lifted (hexahedral and tetrahedral);
+// - a mesh whose arrays, split into storage blocks of at most MaximumBufferSize bytes,
+//   need more blocks than the resolve can bind: an error naming the sizes and the GL
+//   limit, nothing drawn, drawn again once the cap is lifted (hexahedral and
+//   tetrahedral; TestMeshRayCastMapperSplitBuffers renders split meshes);
 // - a three-component array: the magnitude (ScalarComponent -1, the default) renders
 //   like a one-component array of the magnitudes, component 1 like that component
 //   alone (max 2/255); component 5 is refused with an error.
@@ -189,21 +191,22 @@ int TestHexVolumeMapperBadInput(int, char*[])
     HV_CHECK(hvtest::LitPixels(mRef) > litGood / 2 && hvtest::LitPixels(cRef) > litGood / 4, name << ": nothing drawn");
     HV_CHECK(em.Maximum <= 2.0 && ec.Maximum <= 2.0,
       name << ": magnitude differs by " << em.Maximum << ", component by " << ec.Maximum);
-    // A mesh beyond the buffer limit (here a cap of 1 KiB): refused, then drawn again
-    // once the cap is lifted.
+    // Blocks of 64 bytes (two cells, or one tetrahedron's planes, each): more blocks
+    // than any resolve can bind, refused; drawn again once the cap is lifted.
     if (method <= vtkHexVolumeMapper::TETRAHEDRA_6)
     {
       output->Reset();
       mapper->SetInputData(good);
       mapper->SetScalarModeToDefault();
       mapper->SetScalarComponent(-1);
-      mapper->SetMaximumBufferSize(1024);
+      mapper->SetMaximumBufferSize(64);
       const vtkIdType capped = hvtest::LitPixels(scene.Render());
       const std::string text = output->Text;
       mapper->SetMaximumBufferSize(0);
       const vtkIdType lifted = hvtest::LitPixels(scene.Render());
-      std::cout << name << ", 1 KiB buffer cap: " << capped << " pixels drawn, then " << lifted << " without it\n";
-      HV_CHECK(capped == 0 && text.find("MaximumBufferSize allows 1024") != std::string::npos,
+      std::cout << name << ", 64-byte block cap: " << capped << " pixels drawn, then " << lifted << " without it\n";
+      HV_CHECK(capped == 0 && text.find("storage blocks of at most 64 bytes") != std::string::npos &&
+          text.find("SHADER_STORAGE_BLOCKS") != std::string::npos,
         name << ": a mesh beyond the buffer cap was not refused with a message: " << text);
       HV_CHECK(lifted > 0.9 * litGood, name << ": not drawn again after lifting the cap");
       mapper->SetInputData(vectors);
