@@ -520,10 +520,10 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
   {
     limit = cap;
   }
-  // One block when it fits, as before; otherwise as many records per block as a power
-  // of two allows, so that the shader finds a record's block by a shift.
+  // One block when it fits, as before; otherwise as many records per block as fit, a
+  // constant of the shader variant (its division compiles to a multiplication).
   size_t blocks = 1;
-  int shift = 0;
+  size_t perBlock = 0; // a single block: none needed (its shaders index it directly)
   if (limit > 0 && bytes > limit)
   {
     const long long fit = limit / static_cast<long long>(recordBytes);
@@ -535,11 +535,7 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
       this->ReleaseMeshArrays();
       return false;
     }
-    while ((2LL << shift) <= fit)
-    {
-      ++shift;
-    }
-    const size_t perBlock = size_t(1) << shift;
+    perBlock = static_cast<size_t>(std::min<long long>(fit, 0x7fffffff));
     blocks = (records + perBlock - 1) / perBlock;
   }
   // The blocks each pass would declare (the resolve those in it, the boundary pass
@@ -601,23 +597,22 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
     this->ReleaseMeshArrays();
     return false;
   }
-  if (blocks != a.Buffers.size() || shift != a.Shift)
+  if (blocks != a.Buffers.size() || perBlock != a.RecordsPerBlock)
   {
-    ++this->MeshLayoutVersion; // other binding points or another shift: another variant
+    ++this->MeshLayoutVersion; // other binding points or block sizes: another variant
     if (this->Context && !a.Buffers.empty())
     {
       glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
     }
     a.Buffers.assign(blocks, 0u);
     a.BlockBytes.assign(blocks, 0);
-    a.Shift = shift;
+    a.RecordsPerBlock = perBlock;
   }
   a.InResolve = inResolve;
-  const size_t perBlock = blocks > 1 ? size_t(1) << shift : records;
   for (size_t k = 0; k < blocks; ++k)
   {
     const size_t first = k * perBlock;
-    const size_t n = std::min(perBlock, records - first);
+    const size_t n = blocks > 1 ? std::min(perBlock, records - first) : records;
     const char* from = data ? static_cast<const char*>(data) + first * recordBytes : nullptr;
     if (!AllocateBuffer(a.Buffers[k], from, n * recordBytes))
     {
@@ -642,7 +637,7 @@ std::string vtkHexVolumeRayCastPasses::MeshArrayDefinitions(int array, const cha
   const std::string prefix = std::string("HV_") + name;
   return Define((prefix + "_BINDING").c_str(), first) +
     Define((prefix + "_BLOCKS").c_str(), static_cast<long long>(std::max<size_t>(a.Buffers.size(), 1))) +
-    Define((prefix + "_SHIFT").c_str(), a.Buffers.size() > 1 ? a.Shift : 0);
+    Define((prefix + "_RECORDS").c_str(), static_cast<long long>(a.RecordsPerBlock));
 }
 
 void vtkHexVolumeRayCastPasses::Upload(int binding, const void* data, size_t bytes)

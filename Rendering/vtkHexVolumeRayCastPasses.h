@@ -225,8 +225,7 @@ public:
    * with `inResolve` (the others are left out of it with HV_RESOLVE_PASS). An array
    * within the storage-block limit (this OpenGL's GL_MAX_SHADER_STORAGE_BLOCK_SIZE,
    * and `cap` bytes when cap > 0) is one block, as before; a larger one is split into
-   * blocks of 2^shift records, the largest power of two that fits, bound at
-   * consecutive binding points. The arrays' blocks are bound in the order of the
+   * blocks of as many whole records as fit, bound at consecutive binding points. The arrays' blocks are bound in the order of the
    * arrays from NumberOfBindings on; MeshArrayDefinitions() tells a shader where.
    * Refused (false, every mesh array released, `error` naming the sizes) when the
    * blocks a pass declares would be more than its stages allow
@@ -237,8 +236,8 @@ public:
     bool inResolve, long long cap, Stages stages, std::string& error);
   /// Release every mesh array (a mapper about to upload a new mesh).
   void ReleaseMeshArrays();
-  /// "#define HV_<name>_BINDING first binding, _BLOCKS block count, _SHIFT log2 of the
-  /// records per block (0 for a single block)".
+  /// "#define HV_<name>_BINDING first binding, _BLOCKS block count, _RECORDS records
+  /// per block (0 for a single block, so that the mesh size makes no new variant)".
   std::string MeshArrayDefinitions(int array, const char* name) const;
   int GetMeshArrayBlocks(int array) const { return static_cast<int>(this->MeshArrays[array].Buffers.size()); }
   /// Storage blocks of all mesh arrays, the bytes they hold and the largest block.
@@ -247,7 +246,7 @@ public:
   size_t GetLargestMeshBlock() const;
   bool HasMeshArrays() const { return this->GetNumberOfMeshBlocks() > 0; }
   /// Changes whenever a mesh array's block count or block size changes: the binding
-  /// points and shift constants of the shaders, hence their variant.
+  /// points and block sizes of the shaders, hence their variant.
   unsigned long GetMeshLayoutVersion() const { return this->MeshLayoutVersion; }
   /// Storage blocks the mesh arrays the resolve declares may take (`resolve`), or
   /// those of the boundary pass (every mesh array).
@@ -348,7 +347,7 @@ private:
   {
     std::vector<unsigned int> Buffers; // one per storage block
     std::vector<size_t> BlockBytes;
-    int Shift = 0; // log2 of the records per block when split
+    size_t RecordsPerBlock = 0; // 0: a single block
     bool InResolve = false;
   };
 

@@ -281,7 +281,7 @@ protected:
    */
   bool UploadMeshArray(
     int array, const char* name, const void* data, size_t records, size_t recordBytes, bool inResolve);
-  /// The HV_<name>_BINDING, _BLOCKS and _SHIFT definitions of a mesh array.
+  /// The HV_<name>_BINDING, _BLOCKS and _RECORDS definitions of a mesh array.
   std::string MeshArrayDefinitions(int array, const char* name) const;
   /// Changes when a mesh array's blocks change (new definitions, hence a new variant).
   unsigned long GetMeshLayoutVersion() const;

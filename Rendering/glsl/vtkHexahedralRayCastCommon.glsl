@@ -49,7 +49,7 @@ vec3 PointAt(uint id)
   return vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
 #else
   vec3 x = vec3(0.0);
-  HV_SPLIT_BEGIN(HV_POINTS_BLOCKS, HV_POINTS_SHIFT, 3u, id)
+  HV_SPLIT_BEGIN(HV_POINTS_BLOCKS, HV_POINTS_RECORDS, 3u, id)
   x = vec3(PointsBlocks[hvK].Points[hvOffset], PointsBlocks[hvK].Points[hvOffset + 1u],
     PointsBlocks[hvK].Points[hvOffset + 2u]);
   HV_SPLIT_END
@@ -64,7 +64,7 @@ uint CellWord(uint cell, uint k)
   return Cells[8u * cell + k];
 #else
   uint word = 0u;
-  HV_SPLIT_BEGIN(HV_CELLS_BLOCKS, HV_CELLS_SHIFT, 8u, cell)
+  HV_SPLIT_BEGIN(HV_CELLS_BLOCKS, HV_CELLS_RECORDS, 8u, cell)
   word = CellsBlocks[hvK].Cells[hvOffset + k];
   HV_SPLIT_END
   return word;
@@ -78,7 +78,7 @@ int NeighborWord(uint cell, uint face)
   return Neighbors[6u * cell + face];
 #else
   int word = -1;
-  HV_SPLIT_BEGIN(HV_NEIGHBORS_BLOCKS, HV_NEIGHBORS_SHIFT, 6u, cell)
+  HV_SPLIT_BEGIN(HV_NEIGHBORS_BLOCKS, HV_NEIGHBORS_RECORDS, 6u, cell)
   word = NeighborsBlocks[hvK].Neighbors[hvOffset + face];
   HV_SPLIT_END
   return word;
@@ -92,7 +92,7 @@ float ScalarAt(uint i)
   return Scalars[i];
 #else
   float s = 0.0;
-  HV_SPLIT_BEGIN(HV_SCALARS_BLOCKS, HV_SCALARS_SHIFT, 1u, i)
+  HV_SPLIT_BEGIN(HV_SCALARS_BLOCKS, HV_SCALARS_RECORDS, 1u, i)
   s = ScalarsBlocks[hvK].Scalars[hvOffset];
   HV_SPLIT_END
   return s;
@@ -106,7 +106,7 @@ uint BoundaryFace(uint i)
   return BoundaryFaces[i];
 #else
   uint word = 0u;
-  HV_SPLIT_BEGIN(HV_BOUNDARY_BLOCKS, HV_BOUNDARY_SHIFT, 1u, i)
+  HV_SPLIT_BEGIN(HV_BOUNDARY_BLOCKS, HV_BOUNDARY_RECORDS, 1u, i)
   word = BoundaryBlocks[hvK].BoundaryFaces[hvOffset];
   HV_SPLIT_END
   return word;

@@ -42,7 +42,7 @@ vec4 PlaneAt(uint tet, uint f)
   return Planes[4u * tet + f];
 #else
   vec4 plane = vec4(0.0);
-  HV_SPLIT_BEGIN(HV_PLANES_BLOCKS, HV_PLANES_SHIFT, 4u, tet)
+  HV_SPLIT_BEGIN(HV_PLANES_BLOCKS, HV_PLANES_RECORDS, 4u, tet)
   plane = PlanesBlocks[hvK].Planes[hvOffset + f];
   HV_SPLIT_END
   return plane;
@@ -56,7 +56,7 @@ int NeighborWord(uint tet, uint face)
   return Neighbors[4u * tet + face];
 #else
   int word = -1;
-  HV_SPLIT_BEGIN(HV_NEIGHBORS_BLOCKS, HV_NEIGHBORS_SHIFT, 4u, tet)
+  HV_SPLIT_BEGIN(HV_NEIGHBORS_BLOCKS, HV_NEIGHBORS_RECORDS, 4u, tet)
   word = NeighborsBlocks[hvK].Neighbors[hvOffset + face];
   HV_SPLIT_END
   return word;
@@ -69,7 +69,7 @@ vec4 FieldOf(uint tet)
   return Field[tet];
 #else
   vec4 g = vec4(0.0);
-  HV_SPLIT_BEGIN(HV_FIELD_BLOCKS, HV_FIELD_SHIFT, 1u, tet)
+  HV_SPLIT_BEGIN(HV_FIELD_BLOCKS, HV_FIELD_RECORDS, 1u, tet)
   g = FieldBlocks[hvK].Field[hvOffset];
   HV_SPLIT_END
   return g;
@@ -84,7 +84,7 @@ float BoundaryWord(uint face, uint k)
   return BoundaryFaces[uint(HV_BOUNDARY_WORDS) * face + k];
 #else
   float word = 0.0;
-  HV_SPLIT_BEGIN(HV_BOUNDARY_BLOCKS, HV_BOUNDARY_SHIFT, uint(HV_BOUNDARY_WORDS), face)
+  HV_SPLIT_BEGIN(HV_BOUNDARY_BLOCKS, HV_BOUNDARY_RECORDS, uint(HV_BOUNDARY_WORDS), face)
   word = BoundaryBlocks[hvK].BoundaryFaces[hvOffset + k];
   HV_SPLIT_END
   return word;

@@ -9,7 +9,7 @@
 // - a mesh whose points (and their scalars) outnumber its cells, the used points spread
 //   over the whole array: points in 4 blocks, scalars in 2 (quadrature; with the cells
 //   and neighbours, the 8 blocks llvmpipe's compute resolve has for the mesh);
-// - a slab one cell thick as 5 tetrahedra per hexahedron: the boundary faces, the
+// - a slab two cells thick as 5 tetrahedra per hexahedron: the boundary faces, the
 //   largest array after the planes, in 2 blocks.
 // A camera move after a split uploads nothing; lifting the cap goes back to one block
 // per array.
@@ -143,7 +143,7 @@ int TestMeshRayCastMapperSplitBuffers(int, char*[])
   const vtkIdType MiB = 1 << 20;
   vtkSmartPointer<vtkUnstructuredGrid> large = TestMesh(30, 60, 28);
   vtkSmartPointer<vtkUnstructuredGrid> spread = SpreadPoints(TestMesh(6, 6, 6), 80);
-  vtkSmartPointer<vtkUnstructuredGrid> slab = TestMesh(40, 40, 1);
+  vtkSmartPointer<vtkUnstructuredGrid> slab = TestMesh(40, 40, 2);
   std::cout << large->GetNumberOfCells() << " cells; spread: " << spread->GetNumberOfPoints() << " points, "
             << spread->GetNumberOfCells() << " cells; slab: " << slab->GetNumberOfCells() << " cells\n";
   const Case cases[] = {
@@ -153,9 +153,10 @@ int TestMeshRayCastMapperSplitBuffers(int, char*[])
     { "tet5, 4 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_5, 4 * MiB, 4, 7, false },
     { "tet6, 1 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_6, MiB, 4, 29, true },
     { "tet6, 4 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_6, 4 * MiB, 4, 10, false },
-    // 12 * 8192 bytes: 8192 points, 16384 scalars a block.
+    // 12 * 8192 bytes: 8192 points, 24576 scalars a block.
     { "spread points, quadrature, 96 KiB", spread, vtkHexVolumeMapper::QUADRATURE, 12 * 8192, 5, 9, false },
-    { "slab, tet5, 256 KiB", slab, vtkHexVolumeMapper::TETRAHEDRA_5, 256 * 1024, 4, 6, false },
+    // Planes in 4 blocks, boundary faces in 2.
+    { "slab, tet5, 256 KiB", slab, vtkHexVolumeMapper::TETRAHEDRA_5, 256 * 1024, 4, 8, false },
   };
 
   vtkUnstructuredGrid* shown = nullptr;
