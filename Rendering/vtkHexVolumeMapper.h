@@ -104,8 +104,10 @@ public:
   ///@}
 
   ///@{
-  /// Largest GPU buffer the hexahedral and tetrahedral methods may give the mesh, in
-  /// bytes (default 0: OpenGL's own limit); a mesh that needs more is refused.
+  /// Largest storage block the hexahedral and tetrahedral methods may give one mesh
+  /// array, in bytes (default 0: OpenGL's own limit); larger arrays are split over
+  /// several blocks (vtkMeshRayCastMapper::SetMaximumBufferSize), and a mesh is refused
+  /// only when its blocks are more than the GPU can bind or hold.
   vtkSetClampMacro(MaximumBufferSize, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(MaximumBufferSize, vtkIdType);
   ///@}

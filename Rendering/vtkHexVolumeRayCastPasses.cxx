@@ -531,7 +531,7 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
     {
       error = std::string("The mesh's ") + name + " are " + std::to_string(recordBytes) +
         "-byte records, and storage blocks are limited to " + std::to_string(limit) + " bytes" +
-        (limit == cap ? " (MaximumBufferSize)." : " by this OpenGL.");
+        (cap > 0 && limit == cap ? " (MaximumBufferSize)." : " by this OpenGL.");
       this->ReleaseMeshArrays();
       return false;
     }
@@ -584,12 +584,16 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
         std::to_string(limit) + " bytes in the " + passNames[l.Pass] + " (its " + name + " take " +
         std::to_string(bytes) + " bytes, in " + std::to_string(blocks) + "); this OpenGL lets it bind " +
         std::to_string(std::max(l.Budget, 0)) + " (" + l.What + ")" +
-        (limit == cap ? "; MaximumBufferSize is " + std::to_string(cap) + "." : ".");
+        (cap > 0 && limit == cap ? "; MaximumBufferSize is " + std::to_string(cap) + "." : ".");
       this->ReleaseMeshArrays();
       return false;
     }
   }
-  const long long total = static_cast<long long>(this->GetMeshBytes()) + bytes;
+  long long total = static_cast<long long>(this->GetMeshBytes()) + bytes; // this array's old blocks go
+  for (size_t b : a.BlockBytes)
+  {
+    total -= static_cast<long long>(b);
+  }
   if (this->DedicatedMemory > 0 && total > this->DedicatedMemory)
   {
     error = "The mesh needs " + std::to_string(total) + " bytes of GPU memory; this GPU has " +

@@ -23,6 +23,9 @@ regular-post and with vtkGPUVolumeRayCastMapper at the same sample distance in t
 same window, alternately at every camera position, and reports the ratio of their
 median times per frame.
 
+The largest series (not in the default run; issue 18) renders the built-in mesh at
+R x 4R x R cells (--largest-resolution, default 136: 1.006*10^7 cells) at 256x256 with the
+hexahedral methods, its arrays split over storage blocks past the GL's block limit.
 The long-rays series renders the built-in mesh refined to 63x252x63 and 80x320x80
 cells at 256x256, looking along its long (angular) direction as
 TestHexahedralRayCastMapperLongRays does (parallel projection along the chords of the
@@ -245,7 +248,8 @@ def select(mapper, array):
 
 def hexvolume_stats(mapper, per_cell):
     return {"bytes_per_cell": per_cell, "bytes_total": mapper.GetUploadedBytes(),
-            "lost_rays": mapper.GetLastNumberOfLostRays(), "cell_segments": mapper.GetLastNumberOfCellSegments()}
+            "lost_rays": mapper.GetLastNumberOfLostRays(), "cell_segments": mapper.GetLastNumberOfCellSegments(),
+            "storage_blocks": mapper.GetNumberOfStorageBlocks(), "largest_block": mapper.GetLargestStorageBlock()}
 
 
 QUADRATURE_ORDERS = (1, 2, 4, 8, 16)
@@ -521,6 +525,8 @@ def measure_profile(stage, grid, array, prop, make, frames):
 LONG_RAYS_BAND = (-0.6, 0.15)
 LONG_RAYS_TILTS = (0.0, 10.0)
 LONG_RAYS_SIZE = 256
+# The largest series' image size (issue 18).
+LARGEST_SIZE = 256
 
 
 # The desired update rate of the interactive series: vtkRenderWindowInteractor's
@@ -710,7 +716,7 @@ def table_timings(grid, array, prop):
 COLUMNS = ["series", "dataset", "cells", "grid", "method", "family", "size", "prep_s", "first_frame_s",
            "median_frame_s", "max_frame_s", "fps", "bytes_per_cell", "bytes_total", "rmse", "max_error", "psnr", "lost_rays",
            "cell_segments", "table_build_s", "sample_distance", "time_ratio", "rmse_vs_vtk_gpu", "max_vs_vtk_gpu",
-           "rmse_difference", "rss_mib", "errors",
+           "rmse_difference", "rss_mib", "errors", "storage_blocks", "largest_block",
            # long-rays series
            "view", "step_limit_hits", "rescued_steps", "truncated_pixels",
            # profile series
@@ -925,7 +931,8 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                           ("cli-match", "hexvolume-render's VTK-mapper methods against the rows above"),
                           ("scaling-cells", "Scaling with cells"), ("scaling-image", "Scaling with image size"),
                           ("profile", "Profile: where a frame's time goes"),
-                          ("long-rays", "Long rays: the 10^6- and 2*10^6-cell meshes along their long direction")):
+                          ("long-rays", "Long rays: the 10^6- and 2*10^6-cell meshes along their long direction"),
+                          ("largest", "The largest mesh: arrays split over storage blocks")):
         subset = [r for r in rows if r["series"] == series]
         if not subset:
             continue
@@ -943,6 +950,13 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
                     "over the row's; rmse_difference: its RMSE minus the row's (/255).", ""]
             cols = ["dataset", "method", "size", "first_frame_s", "median_frame_s", "time_ratio", "rmse",
                     "max_error", "rmse_difference", "errors"]
+        elif series == "largest":
+            out += ["The built-in mesh at R x 4R x R cells (--largest-resolution), two frames of the camera path; "
+                    "bytes_total: mesh data on the GPU, in storage_blocks blocks of at most largest_block bytes; "
+                    "first_frame_s includes the upload and the shader compile; rss_mib: the process's resident memory after the frames.", ""]
+            cols = ["dataset", "grid", "cells", "method", "size", "first_frame_s", "median_frame_s", "max_frame_s",
+                    "bytes_per_cell", "bytes_total", "storage_blocks", "largest_block", "lost_rays", "rss_mib",
+                    "errors"]
         elif series == "profile":
             out += ["Profile switch on (vtkMeshRayCastMapper::SetProfile), median over the camera path after the "
                     "first frame. Pass times: GPU seconds (GL_TIME_ELAPSED), boundary = crossing lists, resolve = "
@@ -1007,7 +1021,10 @@ def main():
     parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
     parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling,long-rays",
                         help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays,profile,"
-                             "interactive (default: all but profile and interactive)")
+                             "interactive,largest (default: all but profile, interactive and largest)")
+    parser.add_argument("--largest-resolution", type=int, default=136,
+                        help="the largest series' mesh: the built-in mesh at R x 4R x R cells (default 136: "
+                             "1.006e7 cells)")
     parser.add_argument("--profile", action="store_true",
                         help="add the profile series: per-pass GPU times and work counters of the mesh methods "
                              "(%s unless --methods chooses; smoke: always)" % ", ".join(PROFILE_METHODS))
@@ -1046,7 +1063,8 @@ def main():
     os.makedirs(args.output, exist_ok=True)
 
     series = set(args.series.split(","))
-    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays", "profile", "interactive"}
+    unknown = series - {"accuracy", "gpu-match", "cli-match", "scaling", "long-rays", "profile", "interactive",
+                        "largest"}
     if unknown:
         sys.exit("hexvolume_bench: unknown series: " + ", ".join(sorted(unknown)))
     if args.profile or args.smoke:
@@ -1156,6 +1174,28 @@ def main():
                       "  %.2f s" % (method, row["cells"], row["view"], row["lost_rays"], row["step_limit_hits"],
                                     row["truncated_pixels"], row["segments_per_pixel"], row["median_frame_s"]),
                       flush=True)
+
+    if "largest" in series:
+        # The largest mesh this machine renders (issue 18): the built-in mesh at
+        # (R, 4R, R), whose arrays pass llvmpipe's 128 MiB storage-block limit and are
+        # split over several blocks; two frames of the camera path each.
+        r = args.largest_resolution
+        stage.resize(LARGEST_SIZE)
+        grid = test_mesh((r, 4 * r, r))
+        prop = volume_property(test_mesh(), "Scalar")
+        for method, family, make in [m for m in all_methods if m[0] in ("hex-adaptive", "hex-quadrature-4")
+                                     and (keep is None or m[0] in keep)]:
+            row = measure(stage, grid, "Scalar", prop, make, 2)
+            row.update({"series": "largest", "dataset": "builtin", "cells": grid.GetNumberOfCells(),
+                        "grid": "%dx%dx%d" % (r, 4 * r, r), "method": method, "family": family,
+                        "size": LARGEST_SIZE})
+            rows.append(row)
+            print("  largest %-16s %9d cells  %.0f MiB on the GPU in %d storage blocks (largest %.0f MiB)  "
+                  "first frame %.1f s, median %.1f s, RSS %.0f MiB, lost rays %d, errors %d" % (
+                      method, row["cells"], row["bytes_total"] / 2 ** 20, row["storage_blocks"],
+                      row["largest_block"] / 2 ** 20, row["first_frame_s"], row["median_frame_s"], row["rss_mib"],
+                      row["lost_rays"], row["errors"]), flush=True)
+        del grid
 
     if "interactive" in series:
         # Still against interactive frames (issue #16): bluntfin at 512x512 (smoke: the
