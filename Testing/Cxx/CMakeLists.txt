@@ -39,6 +39,7 @@ set(hexvolume_cxx_tests
   TestLinearizedTransferFunction.cxx
   TestMeshRayCastMapperLifetime.cxx
   TestMeshRayCastMapperProfile.cxx
+  TestMeshRayCastMapperSplitBuffers.cxx
   TestPartialPreIntegration.cxx
   TestPreIntegrationTable3D.cxx
   TestReferenceClosedForms.cxx
@@ -62,7 +63,8 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput TestGraphicsResources
   TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces TestHexahedralRayCastMapperEmptySpace
   TestMeshRayCastMapperProfile TestHexahedralRayCastMapperLongRays TestHexahedralRayCastMapperImageSampleDistance
-  TestHexahedralRayCastMapperErrorTolerance)
+  TestHexahedralRayCastMapperErrorTolerance
+  TestMeshRayCastMapperSplitBuffers)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
   EXTRA_INCLUDE vtkTestingObjectFactory.h)
