@@ -5,6 +5,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkHexVolumeMapper.h"
+#include "vtkHexahedralRayCastMapper.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
@@ -82,6 +83,11 @@ int vtkHexahedralVolumeRepresentation::GetHexVolumeRenderedCells()
 {
   vtkDataSet* input = this->HexVolumeMapper->GetInput();
   return input ? static_cast<int>(input->GetNumberOfCells()) : 0;
+}
+
+int vtkHexahedralVolumeRepresentation::GetHexVolumeCurvedCells()
+{
+  return static_cast<int>(this->HexVolumeMapper->GetHexahedralMapper()->GetNumberOfCurvedCells());
 }
 
 int vtkHexahedralVolumeRepresentation::GetHexVolumeLostRays()

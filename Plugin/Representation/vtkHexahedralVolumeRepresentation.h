@@ -57,6 +57,8 @@ public:
   /// process renders, and the rays its last frame lost.
   int* GetHexVolumeUploadCounts() VTK_SIZEHINT(3);
   int GetHexVolumeRenderedCells();
+  /// Cells marked for the true parametric path by the hexahedral mapper's error control.
+  int GetHexVolumeCurvedCells();
   int GetHexVolumeLostRays();
   /// The ray spacing of the last frame (pixels): coarser in ParaView's interactive renders.
   int GetHexVolumeImageSampleDistance();

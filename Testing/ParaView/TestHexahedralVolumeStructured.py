@@ -4,7 +4,9 @@
 Interaction: ParaView's interactive renders (the view allots 1/5 s for the frame) are
 cast at a coarser pixel spacing and the still render after them at one ray per pixel;
 with "Coarser While Interacting" off, interactive renders are full resolution too
-(the HexVolumeImageSampleDistance information property). No render raises an OpenGL
+(the HexVolumeImageSampleDistance information property). "Error Tolerance" reaches the
+mapper: at 1/64 cells are marked curved (HexVolumeCurvedCells) and the image stays within
+the tolerance + 2/255 of tolerance 0's; back at 0 none are. No render raises an OpenGL
 error (GLErrors.py)."""
 import os
 import sys
@@ -38,12 +40,18 @@ Render(view)  # noqa: F405
 GLErrors.check(view, "the first render")
 display.SMProxy.UpdatePropertyInformation()
 cells = display.SMProxy.GetProperty("HexVolumeRenderedCells").GetElement(0)
-with tempfile.TemporaryDirectory() as tmp:
-    SaveScreenshot(os.path.join(tmp, "shot.png"), view, ImageResolution=[128, 128])  # noqa: F405
-    png = vtkPNGReader()
-    png.SetFileName(os.path.join(tmp, "shot.png"))
-    png.Update()
-    image = vtk_to_numpy(png.GetOutput().GetPointData().GetScalars())
+
+
+def screenshot():
+    with tempfile.TemporaryDirectory() as tmp:
+        SaveScreenshot(os.path.join(tmp, "shot.png"), view, ImageResolution=[128, 128])  # noqa: F405
+        png = vtkPNGReader()
+        png.SetFileName(os.path.join(tmp, "shot.png"))
+        png.Update()
+        return vtk_to_numpy(png.GetOutput().GetPointData().GetScalars()).astype(int)
+
+
+image = screenshot()
 lit = int((image[:, :3].max(axis=1) > 8).sum())
 print("bluntfin.vts as Hexahedral Volume: %d cells rendered, %d of %d pixels lit" % (cells, lit, len(image)))
 if cells != 39 * 31 * 31:
@@ -84,5 +92,28 @@ print("pixel spacing: still %d, interactive %d, still after it %d, interactive w
 coarser = interactive > 1 if still_seconds > 0.2 else interactive >= 1
 if not (still == 1 and coarser and after == 1 and off == 1):
     print("FAIL: interactive renders should be coarser than still ones, and exact with the setting off")
+    sys.exit(1)
+
+
+def curved_cells():
+    display.SMProxy.UpdatePropertyInformation()
+    return display.SMProxy.GetProperty("HexVolumeCurvedCells").GetElement(0)
+
+
+Render(view)  # noqa: F405
+fixed = screenshot()
+display.HexVolumeErrorTolerance = 1.0 / 64.0
+Render(view)  # noqa: F405
+controlled = screenshot()
+marked = curved_cells()
+display.HexVolumeErrorTolerance = 0.0
+Render(view)  # noqa: F405
+unmarked = curved_cells()
+GLErrors.check(view, "the error-tolerance renders")
+difference = int(abs(controlled[:, :3] - fixed[:, :3]).max())
+print("error tolerance 1/64: %d curved cells, image within %d/255 of tolerance 0's; back at 0: %d curved cells"
+      % (marked, difference, unmarked))
+if not (marked > 0 and unmarked == 0 and difference <= 255.0 / 64.0 + 2.0):
+    print("FAIL: the Error Tolerance property should mark curved cells, keep the image close, and unmark at 0")
     sys.exit(1)
 print("OK")
