@@ -882,7 +882,9 @@ inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T
 {
   const T sF = EvaluateCubic(c, la);
   const T sB = EvaluateCubic(c, lb);
-  const T tauMax = std::max(std::max(tfi.Tau(sF), tfi.Tau(sB)), T(0));
+  const T tauF = std::max(tfi.Tau(sF), T(0));
+  const T tauB = std::max(tfi.Tau(sB), T(0));
+  const T tauMax = std::max(tauF, tauB);
   if (!(tauMax > T(0)))
   {
     return PieceResult<T>(); // tau is monotone over the piece: zero at both ends, zero
@@ -891,7 +893,7 @@ inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T
   const Vec3<T> kB = tfi.Kappa(sB);
   const T kappaMax = std::max(std::max(std::max(kF.x, kF.y), kF.z), std::max(std::max(kB.x, kB.y), kB.z));
   const T D = L * (lb - la);
-  const T opacity = T(1) - std::exp(-D * (std::max(tfi.Tau(sF), T(0)) + std::max(tfi.Tau(sB), T(0))) * T(0.5));
+  const T opacity = T(1) - std::exp(-D * (tauF + tauB) * T(0.5));
   const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
   const T allowed = AllowedScalarDeviation(budget, D, ScalarSensitivity(tfi, tauMax, kappaMax));
   const int count = ChordSubPieces(c, la, lb, allowed);

@@ -117,13 +117,13 @@ public:
   int DefinedMethod = -1;
   int DefinedOrder = -1;
   bool DefinedErrorControl = false;
+  unsigned long DefinedLayout = 0;
   // Error control: the mesh's bounding box (centred), the transfer function's largest
   // ScalarSensitivity (mapped scalars), where the curved-cell bits start.
   double Bounds[6] = { 0, 0, 0, 0, 0, 0 };
   double CurvedSensitivity = 0.0;
   uint32_t CurvedCellsOffset = 0;
   vtkIdType NumberOfCurvedCells = 0;
-  unsigned long DefinedLayout = 0;
 };
 
 namespace

@@ -662,7 +662,9 @@ PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, 
 {
   float sF = EvaluateCubic(c, la);
   float sB = EvaluateCubic(c, lb);
-  float tauMax = max(max(IntervalTau(tfi, sF), IntervalTau(tfi, sB)), 0.0);
+  float tauF = max(IntervalTau(tfi, sF), 0.0);
+  float tauB = max(IntervalTau(tfi, sB), 0.0);
+  float tauMax = max(tauF, tauB);
   if (!(tauMax > 0.0))
   {
 #ifdef HV_PROFILE
@@ -674,7 +676,7 @@ PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, 
   vec3 kB = IntervalKappa(tfi, sB);
   float kappaMax = max(max(max(kF.x, kF.y), kF.z), max(max(kB.x, kB.y), kB.z));
   float D = L * (lb - la);
-  float opacity = 1.0 - exp(-D * (max(IntervalTau(tfi, sF), 0.0) + max(IntervalTau(tfi, sB), 0.0)) * 0.5);
+  float opacity = 1.0 - exp(-D * (tauF + tauB) * 0.5);
   float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
   float allowed = AllowedScalarDeviation(budget, D, ScalarSensitivity(tfi, tauMax, kappaMax));
   int count = ChordSubPieces(c, la, lb, allowed);

@@ -319,7 +319,6 @@ void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float
   float allowed = AllowedScalarDeviation(
     PieceBudget(ErrorPerLength, 0.0, L, 0.0, r.Acc.Transmittance), L, CurvedSensitivity);
   int parts = int(min(ceil(sqrt(deviation / allowed)), float(kMaxCurvedParts)));
-  FrontTransmittance = r.Acc.Transmittance;
   if (parts <= 1)
   {
     CompositeFrontToBack(r.Acc, IntegrateSegment(straight, L)); // straight enough
@@ -458,18 +457,16 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
   if (CellIsVisible(cell) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic, field))
   {
 #ifdef HV_ERROR_CONTROL
+    FrontTransmittance = r.Acc.Transmittance;
     if (CellScalars == 0 && !c.Collapsed && CellIsCurved(cell))
     {
       IntegrateCurvedSegment(r, c, o, d, t0, t1, p0, p1, worldLength, cubic, field);
     }
     else
+#endif
     {
-      FrontTransmittance = r.Acc.Transmittance;
       CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
     }
-#else
-    CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
-#endif
   }
   if (clipped || r.Acc.Transmittance <= MinimumTransmittance)
   {

@@ -123,7 +123,8 @@ int TestHexahedralRayCastMapperErrorTolerance(int argc, char* argv[])
           std::cout << " tol " << tolerance * 255.0 << ": max " << e.Maximum << " RMSE " << e.RMSE << " ("
                     << scene.Mapper->GetNumberOfCurvedCells() << " curved);";
           HV_CHECK(e.NonFinite == 0 && lost == 0, c.Name << ": non-finite pixels or lost rays " << lost);
-          const bool controlled = tolerance > 1.0 / 512.0 + 1e-12 || tolerance == tolerances[3];
+          // The swept tolerances (not 0, nor the default, which has its own bound below).
+          const bool controlled = tolerance != 0.0 && tolerance != 1.0 / 512.0;
           if (controlled)
           {
             const double bound = 255.0 * tolerance + 1.0;
