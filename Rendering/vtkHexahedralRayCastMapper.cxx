@@ -10,6 +10,7 @@
 #include "vtkOpenGLRenderWindow.h" // For vtkHexVolumeRayCastPasses
 #include "vtkShaderProgram.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkVolumeMapper.h" // For the blend modes
 #include "vtk_glew.h"
 
 #include "vtkHexahedralRayCastBoundaryFS.h"
@@ -533,6 +534,11 @@ void vtkHexahedralRayCastMapper::SetShaderParameters(vtkShaderProgram* program)
   }
 }
 
+bool vtkHexahedralRayCastMapper::IsSupportedBlendMode(int mode)
+{
+  return mode >= vtkVolumeMapper::COMPOSITE_BLEND && mode <= vtkVolumeMapper::ISOSURFACE_BLEND;
+}
+
 void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -540,4 +546,6 @@ void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "QuadratureOrder: " << this->QuadratureOrder << "\n";
   os << indent << "ErrorTolerance: " << this->ErrorTolerance << "\n";
+  os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << " " << this->AverageIPScalarRange[1]
+     << "\n";
 }

@@ -101,6 +101,25 @@ public:
   /// Cells marked at upload for integration along the true parametric path (error control).
   vtkIdType GetNumberOfCurvedCells() const;
 
+  /**
+   * Blend modes (SetBlendMode, inherited; the values of vtkVolumeMapper's enum):
+   * COMPOSITE_BLEND (0, default), MAXIMUM_INTENSITY_BLEND (1), MINIMUM_INTENSITY_BLEND (2),
+   * AVERAGE_INTENSITY_BLEND (3), ADDITIVE_BLEND (4) and ISOSURFACE_BLEND (5, the values of
+   * the volume property's GetIsoSurfaceValues()). Each is exact for the trilinear field
+   * along the ray (docs/blend-modes.md): the extremum of the cubic, the integral over the
+   * ray, the roots of cubic - value. Any other value is an error and draws nothing.
+   */
+  static bool IsSupportedBlendMode(int mode);
+
+  ///@{
+  /**
+   * AVERAGE_INTENSITY_BLEND averages over the parts of the ray where the scalar is in
+   * this closed range (vtkVolumeMapper's meaning; default: all).
+   */
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVectorMacro(AverageIPScalarRange, double, 2);
+  ///@}
+
 protected:
   vtkHexahedralRayCastMapper();
   ~vtkHexahedralRayCastMapper() override;
@@ -118,6 +137,7 @@ protected:
   int IntegrationMethod = QUADRATURE;
   int QuadratureOrder = 4;
   double ErrorTolerance = 0.0;
+  double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
 
   class Internals;
   std::unique_ptr<Internals> Impl;
