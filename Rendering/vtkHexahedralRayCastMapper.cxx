@@ -1,5 +1,6 @@
 #include "vtkHexahedralRayCastMapper.h"
 
+#include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkHexVolumeNumerics.h"
 #include "vtkHexVolumeRayCastPasses.h"
@@ -11,6 +12,7 @@
 #include "vtkShaderProgram.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolumeMapper.h" // For the blend modes
+#include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
 #include "vtkHexahedralRayCastBoundaryFS.h"
@@ -118,6 +120,9 @@ public:
   int DefinedMethod = -1;
   int DefinedOrder = -1;
   bool DefinedErrorControl = false;
+  int DefinedBlendMode = -1;
+  // ISOSURFACE_BLEND: the volume property's iso-values, ascending, without repeats.
+  std::vector<double> IsoValues;
   unsigned long DefinedLayout = 0;
   // Error control: the mesh's bounding box (centred), the transfer function's largest
   // ScalarSensitivity (mapped scalars), where the curved-cell bits start.
@@ -133,6 +138,8 @@ namespace
 // rays early, the rest covers the psi table and float rounding (docs/error-control.md).
 constexpr double kIntegrationShare = 0.75;
 constexpr double kTerminationShare = 0.125;
+// The resolve's uniform array of iso-values (kMaxIsoValues in vtkHexVolumeNumerics.glsl).
+constexpr size_t kMaxIsoValues = 32;
 
 // The ScalarSensitivity of each interval of the transfer function (per unit of the
 // mapped scalar): how much a pixel can move per unit of scalar error and length. Steps
@@ -469,7 +476,8 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   const bool errorControl = this->ErrorTolerance > 0.0;
   const unsigned long layout = this->GetMeshLayoutVersion();
   if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder &&
-    impl.DefinedErrorControl == errorControl && impl.DefinedLayout == layout)
+    impl.DefinedErrorControl == errorControl && impl.DefinedLayout == layout &&
+    impl.DefinedBlendMode == this->BlendMode)
   {
     return impl.Definitions;
   }
@@ -507,6 +515,14 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   {
     d += Passes::Define("HV_ERROR_CONTROL", 1);
   }
+  d += Passes::Define("HV_BLEND_COMPOSITE", vtkVolumeMapper::COMPOSITE_BLEND);
+  d += Passes::Define("HV_BLEND_MAXIMUM", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND);
+  d += Passes::Define("HV_BLEND_MINIMUM", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND);
+  d += Passes::Define("HV_BLEND_AVERAGE", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND);
+  d += Passes::Define("HV_BLEND_ADDITIVE", vtkVolumeMapper::ADDITIVE_BLEND);
+  d += Passes::Define("HV_BLEND_ISOSURFACE", vtkVolumeMapper::ISOSURFACE_BLEND);
+  d += Passes::Define("HV_BLEND_MODE", this->BlendMode);
+  impl.DefinedBlendMode = this->BlendMode;
   impl.Definitions = d;
   impl.DefinedErrorControl = errorControl;
   impl.DefinedMethod = this->IntegrationMethod;
@@ -519,6 +535,7 @@ void vtkHexahedralRayCastMapper::SetShaderParameters(vtkShaderProgram* program)
 {
   program->SetUniformi("CellScalars", this->Impl->Mesh->GetCellScalars() ? 1 : 0);
   program->SetUniformf("PatchSlack", 1e-4f);
+  this->SetBlendParameters(program);
   if (this->ErrorTolerance > 0.0)
   {
     const Internals& impl = *this->Impl;
@@ -537,6 +554,74 @@ void vtkHexahedralRayCastMapper::SetShaderParameters(vtkShaderProgram* program)
 bool vtkHexahedralRayCastMapper::IsSupportedBlendMode(int mode)
 {
   return mode >= vtkVolumeMapper::COMPOSITE_BLEND && mode <= vtkVolumeMapper::ISOSURFACE_BLEND;
+}
+
+bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkVolumeProperty* property)
+{
+  if (!IsSupportedBlendMode(this->BlendMode))
+  {
+    vtkErrorMacro("Blend mode " << this->BlendMode
+                                << " is not supported (composite, maximum, minimum, average, additive or "
+                                   "isosurface: 0 to 5); nothing is drawn.");
+    return false;
+  }
+  std::vector<double>& values = this->Impl->IsoValues;
+  values.clear();
+  if (this->BlendMode != vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    return true;
+  }
+  vtkContourValues* contours = property->GetIsoSurfaceValues();
+  for (int i = 0; contours && i < contours->GetNumberOfContours(); ++i)
+  {
+    const double v = contours->GetValue(i);
+    if (std::isfinite(v))
+    {
+      values.push_back(v);
+    }
+  }
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  if (values.empty())
+  {
+    vtkWarningMacro("Isosurface blending with no (finite) iso-values in the volume property: nothing is drawn.");
+    return false;
+  }
+  if (values.size() > kMaxIsoValues)
+  {
+    vtkWarningMacro("Isosurface blending draws at most " << kMaxIsoValues << " iso-values; " << values.size()
+                                                         << " given, the " << values.size() - kMaxIsoValues
+                                                         << " largest are not drawn.");
+    values.resize(kMaxIsoValues);
+  }
+  return true;
+}
+
+bool vtkHexahedralRayCastMapper::BlendModeNeedsOpacity() const
+{
+  // An average or a sum over a transparent function is black, and opaque.
+  return this->BlendMode != vtkVolumeMapper::AVERAGE_INTENSITY_BLEND &&
+    this->BlendMode != vtkVolumeMapper::ADDITIVE_BLEND;
+}
+
+void vtkHexahedralRayCastMapper::SetBlendParameters(vtkShaderProgram* program)
+{
+  program->SetUniformf("UnitDistance", static_cast<float>(this->GetTransferFunction()->GetUnitDistance()));
+  if (this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND)
+  {
+    // Mapped as the scalars are, clamped so that float holds the ends of the default (all).
+    const float lo = std::max(this->MapScalar(this->AverageIPScalarRange[0]), -1e30f);
+    const float hi = std::min(this->MapScalar(this->AverageIPScalarRange[1]), 1e30f);
+    program->SetUniform2f("AverageScalarRange", std::array<float, 2>{ lo, hi }.data());
+  }
+  if (this->BlendMode == vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    const std::vector<double>& values = this->Impl->IsoValues;
+    std::array<float, kMaxIsoValues> mapped{};
+    std::transform(values.begin(), values.end(), mapped.begin(), [this](double v) { return this->MapScalar(v); });
+    program->SetUniform1fv("IsoValues", kMaxIsoValues, mapped.data());
+    program->SetUniformi("NumberOfIsoValues", static_cast<int>(values.size()));
+  }
 }
 
 void vtkHexahedralRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)

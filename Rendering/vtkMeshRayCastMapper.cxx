@@ -13,6 +13,7 @@
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
+#include "vtkVolumeMapper.h" // For the blend modes
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -182,6 +183,17 @@ void vtkMeshRayCastMapper::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 // Context, input, and every upload the frame needs; false when nothing is drawn.
+bool vtkMeshRayCastMapper::PrepareBlendMode(vtkVolumeProperty*)
+{
+  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported by " << this->GetClassName()
+                                << " (composite only); nothing is drawn.");
+    return false;
+  }
+  return true;
+}
+
 bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& b = *this->Base;
@@ -206,6 +218,10 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   if (!property)
   {
     vtkErrorMacro("The volume has no property.");
+    return false;
+  }
+  if (!this->PrepareBlendMode(property))
+  {
     return false;
   }
 
@@ -354,7 +370,7 @@ void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
-  if (b.TransferFunction->IsTransparent())
+  if (b.TransferFunction->IsTransparent() && this->BlendModeNeedsOpacity())
   {
     b.GL.ClearCounters(); // nothing to draw, and the counters say so
     this->ReportCounters(start);

@@ -259,6 +259,14 @@ protected:
   /// program per distinct string), its uniforms, and what the boundary pass draws
   /// (GL_POINTS or GL_TRIANGLES, and how many vertices).
   virtual std::string GetShaderDefinitions() = 0;
+  /**
+   * Whether the frame can be drawn with the current BlendMode and `property` (its
+   * iso-values for ISOSURFACE_BLEND); false after an error or warning saying why, and
+   * nothing is drawn. This class supports COMPOSITE_BLEND only.
+   */
+  virtual bool PrepareBlendMode(vtkVolumeProperty* property);
+  /// Whether this blend mode draws nothing where the transfer function is transparent.
+  virtual bool BlendModeNeedsOpacity() const { return true; }
   virtual void SetShaderParameters(vtkShaderProgram* program) = 0;
   virtual unsigned int GetBoundaryMode() const = 0;
   virtual long long GetNumberOfBoundaryVertices() const = 0;

@@ -27,6 +27,17 @@ uint ProfilePatchTests = 0u;   // ray/patch tests, counted by the including shad
 uint ProfileNodeReads = 0u;    // floats read from TFNodes
 uint ProfilePsiReads = 0u;     // floats read from PsiTable
 #endif
+// The blend mode (vtkVolumeMapper's values; docs/blend-modes.md): a shader that does
+// not define it composites.
+#ifndef HV_BLEND_MODE
+#define HV_BLEND_COMPOSITE 0
+#define HV_BLEND_MAXIMUM 1
+#define HV_BLEND_MINIMUM 2
+#define HV_BLEND_AVERAGE 3
+#define HV_BLEND_ADDITIVE 4
+#define HV_BLEND_ISOSURFACE 5
+#define HV_BLEND_MODE HV_BLEND_COMPOSITE
+#endif
 #ifndef HV_ESTIMATE_ORDER
 #define HV_ESTIMATE_ORDER 1
 #define HV_ESTIMATE_NODES 0.0
@@ -722,6 +733,66 @@ float PieceFront(PieceResult acc)
 #endif
 }
 
+#if HV_BLEND_MODE == HV_BLEND_AVERAGE || HV_BLEND_MODE == HV_BLEND_ADDITIVE
+uniform vec2 AverageScalarRange; // AverageIPScalarRange, mapped as the scalars are
+
+// Gauss-Legendre, 4 points on [0, 1]: exact to degree 7.
+const float kMomentNodes[4] = float[4](0.0694318442, 0.3300094782, 0.6699905218, 0.9305681558);
+const float kMomentWeights[4] = float[4](0.1739274226, 0.3260725774, 0.3260725774, 0.1739274226);
+
+// The integral over lambda in [la, lb] of tau(s) s, s = c(lambda): tau is linear in s
+// within the interval, so the integrand is of degree 6 and the rule is exact.
+float WeightedScalarIntegral(vec4 c, float la, float lb, IntervalLinear tfi)
+{
+  float sum = 0.0;
+  for (int i = 0; i < 4; ++i)
+  {
+    float s = EvaluateCubic(c, mix(la, lb, kMomentNodes[i]));
+    sum += kMomentWeights[i] * IntervalTau(tfi, s) * s;
+  }
+  return (lb - la) * sum;
+}
+
+// The part of the monotone piece [la, lb] where the scalar is in [lo, hi]: x > y if none.
+vec2 ClipToScalarRange(vec4 c, float la, float lb, float lo, float hi)
+{
+  float fa = EvaluateCubic(c, la);
+  float fb = EvaluateCubic(c, lb);
+  bool increasing = fb >= fa;
+  float sLow = min(fa, fb);
+  float sHigh = max(fa, fb);
+  if (sHigh < lo || sLow > hi)
+  {
+    return vec2(1.0, 0.0);
+  }
+  float enter = sLow >= lo ? (increasing ? la : lb) : FindCubicCrossing(c, la, lb, fa, fb, lo);
+  float leave = sHigh <= hi ? (increasing ? lb : la) : FindCubicCrossing(c, la, lb, fa, fb, hi);
+  return increasing ? vec2(enter, leave) : vec2(leave, enter);
+}
+#endif
+
+// What the piece walk does with each piece [la, lb] within one transfer-function
+// interval: integrate and composite it, or (average and additive blending) add the
+// moments of docs/blend-modes.md to acc.Color: x the integral of tau(s) s over the
+// world length, y the length (average: both within AverageScalarRange).
+void VisitPiece(vec4 c, float la, float lb, float L, IntervalLinear tfi, inout PieceResult acc)
+{
+#if HV_BLEND_MODE == HV_BLEND_AVERAGE || HV_BLEND_MODE == HV_BLEND_ADDITIVE
+#if HV_BLEND_MODE == HV_BLEND_AVERAGE
+  vec2 inside = ClipToScalarRange(c, la, lb, AverageScalarRange.x, AverageScalarRange.y);
+#else
+  vec2 inside = vec2(la, lb);
+#endif
+  if (inside.y > inside.x)
+  {
+    acc.Color.x += L * WeightedScalarIntegral(c, inside.x, inside.y, tfi);
+    acc.Color.y += L * (inside.y - inside.x);
+  }
+#else
+  CompositeFrontToBack(acc, IntegratePiece(c, la, lb, L, tfi, PieceFront(acc)));
+#endif
+}
+
 // ForEachMonotonePiece of the C++, with the visit (integrate and composite) inlined and
 // the visit's IntervalFunctions(k) taken from the cursor's nodes (the same values).
 void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, bool first,
@@ -741,11 +812,11 @@ void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, bool first,
   {
     float node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
     float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
-    CompositeFrontToBack(acc, IntegratePiece(c, start, cross, L, CursorInterval(cursor), PieceFront(acc)));
+    VisitPiece(c, start, cross, L, CursorInterval(cursor), acc);
     start = cross;
     StepCursor(cursor, increasing);
   }
-  CompositeFrontToBack(acc, IntegratePiece(c, start, lb, L, CursorInterval(cursor), PieceFront(acc)));
+  VisitPiece(c, start, lb, L, CursorInterval(cursor), acc);
 }
 
 // The interval where this invocation's last IntegrateSegment ended (the C++
@@ -775,6 +846,87 @@ PieceResult IntegrateSegment(vec4 c, float L)
   SegmentCursorSet = true;
   return acc;
 }
+
+//------------------------------------------------------------------------------
+// Blend modes other than composite (docs/blend-modes.md)
+//------------------------------------------------------------------------------
+// The smallest and largest value of the cubic over [0, 1]: at an end or a critical point.
+vec2 CubicRange(vec4 c)
+{
+  float f1 = EvaluateCubic(c, 1.0);
+  vec2 range = vec2(min(c.x, f1), max(c.x, f1));
+  vec2 critical;
+  int nc = CubicCriticalPoints(c, critical);
+  if (nc > 0)
+  {
+    float f = EvaluateCubic(c, critical.x);
+    range = vec2(min(range.x, f), max(range.y, f));
+  }
+  if (nc > 1)
+  {
+    float f = EvaluateCubic(c, critical.y);
+    range = vec2(min(range.x, f), max(range.y, f));
+  }
+  return range;
+}
+
+// The opacity function's value at s (the opacity of the non-composite modes), and the
+// premultiplied colour of a surface of that opacity.
+vec4 ValueColor(float s, float unitDistance)
+{
+  IntervalLinear tfi = IntervalFunctions(IntervalStartingAt(s, true));
+  float alpha = clamp(unitDistance * IntervalTau(tfi, s), 0.0, 1.0);
+  return vec4(alpha * IntervalKappa(tfi, s), alpha);
+}
+
+#if HV_BLEND_MODE == HV_BLEND_ISOSURFACE
+const int kMaxIsoValues = 32;
+uniform float IsoValues[kMaxIsoValues]; // ascending, mapped as the scalars are
+uniform int NumberOfIsoValues;
+
+// The iso-value interval of s: the number of values <= s.
+int IsoIndex(float s)
+{
+  int index = 0;
+  for (int i = 0; i < NumberOfIsoValues; ++i)
+  {
+    index += IsoValues[i] <= s ? 1 : 0;
+  }
+  return index;
+}
+
+// The field went from iso-value interval `index` to `target`: each value passed is a
+// surface, composited front to back in the order passed.
+void CrossIsoValues(inout int index, int target, float unitDistance, inout PieceResult acc)
+{
+  for (; index != target && acc.Transmittance > 0.0;)
+  {
+    float v = IsoValues[index < target ? index : index - 1];
+    index += index < target ? 1 : -1;
+    vec4 surface = ValueColor(v, unitDistance);
+    acc.Color += acc.Transmittance * surface.rgb;
+    acc.Transmittance *= 1.0 - surface.a;
+  }
+}
+
+// One segment's surfaces: the field's interval changes where the segment starts (a jump
+// from where the last one ended) and at the end of each monotone piece.
+void CrossIsoValuesAlong(vec4 c, inout int index, float unitDistance, inout PieceResult acc)
+{
+  CrossIsoValues(index, IsoIndex(c.x), unitDistance, acc);
+  vec2 critical;
+  int nc = CubicCriticalPoints(c, critical);
+  if (nc > 0)
+  {
+    CrossIsoValues(index, IsoIndex(EvaluateCubic(c, critical.x)), unitDistance, acc);
+  }
+  if (nc > 1)
+  {
+    CrossIsoValues(index, IsoIndex(EvaluateCubic(c, critical.y)), unitDistance, acc);
+  }
+  CrossIsoValues(index, IsoIndex(EvaluateCubic(c, 1.0)), unitDistance, acc);
+}
+#endif
 
 //------------------------------------------------------------------------------
 // Ray / bilinear patch intersection; a hit is vec3(t, u, v)

@@ -18,6 +18,7 @@
 
 uniform float MinimumTransmittance;
 uniform float CrossingTolerance;
+uniform float UnitDistance; // the transfer function's (the non-composite blend modes)
 
 // The scalar field of a cell along the ray from t0 (parametric p0) to t1 (p1), as a
 // cubic in lambda = (t - t0) / (t1 - t0): along the straight parametric segment, or in
@@ -256,7 +257,8 @@ struct Ray
   float LastT;      // and its t: the next is the one after it in (t, node) order
   float TCurrent;   // how far the ray has been integrated
   float TFirst;     // t of the first crossing (LOCATE: candidates within tolerance of it)
-  PieceResult Acc;
+  PieceResult Acc;  // composite and isosurface blending
+  vec3 Blend;       // the other blend modes' state (BlendSegment)
 };
 
 // RayState layout (std430, kRayStateVectors vec4 per ray).
@@ -281,6 +283,7 @@ Ray LoadRay(uint index)
   r.Cell = ids.x;
   r.LastNode = ids.y;
   r.LastT = l.x;
+  r.Blend = l.yzw;
   r.Phase = ids.z & 7u;
   r.EntryFace = int((ids.z >> 3) & 7u) - 1;
   r.Stalled = int(ids.z >> 8);
@@ -296,7 +299,62 @@ void StoreRay(uint index, Ray r)
   RayState[base + 2u] = vec4(r.EntryUV, r.TCurrent, r.TFirst);
   uint phaseFaceStalled = r.Phase | (uint(r.EntryFace + 1) << 3) | (uint(r.Stalled) << 8);
   RayState[base + 3u] = uintBitsToFloat(uvec4(r.Cell, r.LastNode, phaseFaceStalled, r.Steps));
-  RayState[base + 4u] = vec4(r.LastT, 0.0, 0.0, 0.0);
+  RayState[base + 4u] = vec4(r.LastT, r.Blend);
+}
+
+// Blend modes (docs/blend-modes.md): what a segment of the field (the cubic c over the
+// world length L) adds to the ray. Blend holds, for maximum and minimum intensity,
+// (extremum so far, 1 once a segment was seen); for average and additive, (the integral
+// of tau(s) s, the length; both within AverageScalarRange for average; additive: z = 1
+// once the ray met the mesh); for isosurfaces, z the iso-value interval the field is in
+// (-1: the walk has just entered the mesh).
+const float kIsoIndexUnset = -1.0;
+
+void BlendSegment(inout Ray r, vec4 c, float L)
+{
+#if HV_BLEND_MODE == HV_BLEND_MAXIMUM || HV_BLEND_MODE == HV_BLEND_MINIMUM
+  vec2 range = CubicRange(c);
+#if HV_BLEND_MODE == HV_BLEND_MAXIMUM
+  r.Blend.x = r.Blend.y > 0.0 ? max(r.Blend.x, range.y) : range.y;
+#else
+  r.Blend.x = r.Blend.y > 0.0 ? min(r.Blend.x, range.x) : range.x;
+#endif
+  r.Blend.y = 1.0;
+#elif HV_BLEND_MODE == HV_BLEND_AVERAGE || HV_BLEND_MODE == HV_BLEND_ADDITIVE
+  r.Blend.xy += IntegrateSegment(c, L).Color.xy;
+#elif HV_BLEND_MODE == HV_BLEND_ISOSURFACE
+  int index = r.Blend.z == kIsoIndexUnset ? IsoIndex(c.x) : int(r.Blend.z);
+  CrossIsoValuesAlong(c, index, UnitDistance, r.Acc);
+  r.Blend.z = float(index);
+#else
+  CompositeFrontToBack(r.Acc, IntegrateSegment(c, L));
+#endif
+}
+
+// The pixel of the ray (premultiplied RGBA).
+vec4 BlendPixel(Ray r)
+{
+#if HV_BLEND_MODE == HV_BLEND_MAXIMUM || HV_BLEND_MODE == HV_BLEND_MINIMUM
+  return r.Blend.y > 0.0 ? ValueColor(r.Blend.x, UnitDistance) : vec4(0.0);
+#elif HV_BLEND_MODE == HV_BLEND_AVERAGE
+  float g = clamp(UnitDistance * r.Blend.x / max(r.Blend.y, 1e-30), 0.0, 1.0);
+  return r.Blend.y > 0.0 ? vec4(vec3(g), 1.0) : vec4(0.0);
+#elif HV_BLEND_MODE == HV_BLEND_ADDITIVE
+  return r.Blend.z > 0.0 ? vec4(vec3(clamp(r.Blend.x, 0.0, 1.0)), 1.0) : vec4(0.0);
+#else
+  return vec4(r.Acc.Color, 1.0 - r.Acc.Transmittance);
+#endif
+}
+
+// Whether a cell the transfer function leaves empty can be crossed without its
+// segment: not where every value counts (extrema, the length of an average).
+bool SkipsEmptyCells()
+{
+#if HV_BLEND_MODE == HV_BLEND_MAXIMUM || HV_BLEND_MODE == HV_BLEND_MINIMUM || HV_BLEND_MODE == HV_BLEND_AVERAGE
+  return false;
+#else
+  return true;
+#endif
 }
 
 #ifdef HV_ERROR_CONTROL
@@ -321,7 +379,7 @@ void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float
   int parts = int(min(ceil(sqrt(deviation / allowed)), float(kMaxCurvedParts)));
   if (parts <= 1)
   {
-    CompositeFrontToBack(r.Acc, IntegrateSegment(straight, L)); // straight enough
+    BlendSegment(r, straight, L); // straight enough
     return;
   }
   float fStart = straight.x;
@@ -335,7 +393,7 @@ void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float
     samples[2] = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, mix(l0, l1, 2.0 / 3.0), straight);
     samples[3] = k + 1 == parts ? fEnd : FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, l1, straight);
     FrontTransmittance = r.Acc.Transmittance;
-    CompositeFrontToBack(r.Acc, IntegrateSegment(CubicThroughSamples(samples), L / float(parts)));
+    BlendSegment(r, CubicThroughSamples(samples), L / float(parts));
     fStart = samples[3];
   }
 }
@@ -361,6 +419,9 @@ void BeginWalk(inout Ray r, uint cell, int entryFace, float t0, vec3 p0)
   r.P0 = p0;
   r.Stalled = 0;
   r.Steps = 0u;
+#if HV_BLEND_MODE == HV_BLEND_ISOSURFACE
+  r.Blend.z = kIsoIndexUnset; // the field's interval restarts at the entry
+#endif
 }
 
 // The walk is over at tEnd: look for the next entry beyond it, or stop.
@@ -452,9 +513,12 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     p1 = mix(p0, p1, (tMax - t0) / max(t1 - t0, 1e-30));
     t1 = tMax;
   }
+#if HV_BLEND_MODE == HV_BLEND_ADDITIVE
+  r.Blend.z = 1.0; // the ray met the mesh: an additive pixel is opaque, empty cells or not
+#endif
   vec4 cubic;
   float field[8];
-  if (CellIsVisible(cell) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic, field))
+  if ((!SkipsEmptyCells() || CellIsVisible(cell)) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic, field))
   {
 #ifdef HV_ERROR_CONTROL
     FrontTransmittance = r.Acc.Transmittance;
@@ -465,7 +529,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     else
 #endif
     {
-      CompositeFrontToBack(r.Acc, IntegrateSegment(cubic, (t1 - t0) * worldLength));
+      BlendSegment(r, cubic, (t1 - t0) * worldLength);
     }
   }
   if (clipped || r.Acc.Transmittance <= MinimumTransmittance)
@@ -593,6 +657,7 @@ Ray BeginRay(uint head)
 {
   Ray r;
   r.Acc = EmptyPiece();
+  r.Blend = vec3(0.0);
   ForgetCrossings(r);
   r.TCurrent = 0.0;
   r.TFirst = 0.0;
@@ -675,7 +740,7 @@ void main()
 #endif
   if (r.Phase == kPhaseDone)
   {
-    FinishRay(pixel, vec4(r.Acc.Color, 1.0 - r.Acc.Transmittance));
+    FinishRay(pixel, BlendPixel(r));
   }
   else
   {

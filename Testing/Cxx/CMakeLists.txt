@@ -14,6 +14,7 @@ set(hexvolume_cxx_tests
   TestHexahedralRayCastMapperBrokenMeshes.cxx
   TestHexahedralRayCastMapperDegenerateTransferFunctions.cxx
   TestHexahedralRayCastMapperEmptySpace.cxx
+  TestHexahedralRayCastMapperBlendModes.cxx
   TestHexahedralRayCastMapperErrorTolerance.cxx
   TestHexahedralRayCastMapperExtremeCellSizes.cxx
   TestHexahedralRayCastMapperExtremeExtinction.cxx
@@ -63,7 +64,7 @@ set(hexvolume_window_tests TestHexahedralTestMeshSource TestHexahedralRayCastMap
   TestHexahedralRayCastMapperBrokenMeshes TestHexVolumeMapperBadInput TestGraphicsResources
   TestMeshRayCastMapperLifetime TestHexahedralRayCastMapperTriangularFaces TestHexahedralRayCastMapperEmptySpace
   TestMeshRayCastMapperProfile TestHexahedralRayCastMapperLongRays TestHexahedralRayCastMapperImageSampleDistance
-  TestHexahedralRayCastMapperErrorTolerance
+  TestHexahedralRayCastMapperErrorTolerance TestHexahedralRayCastMapperBlendModes
   TestMeshRayCastMapperSplitBuffers)
 
 create_test_sourcelist(hexvolume_cxx_sources HexVolumeCxxTests.cxx ${hexvolume_cxx_tests}
