@@ -1035,6 +1035,167 @@ inline PieceResult<T> IntegrateSegment(const T c[4], T L, const TransferFunction
 }
 
 //------------------------------------------------------------------------------
+// Blend modes other than composite (docs/blend-modes.md)
+//------------------------------------------------------------------------------
+
+/// The smallest and largest value of the cubic over [0, 1]: at an end or a critical point.
+template <typename T>
+inline void CubicRange(const T c[4], T& lo, T& hi)
+{
+  const T f1 = EvaluateCubic(c, T(1));
+  lo = std::min(c[0], f1);
+  hi = std::max(c[0], f1);
+  T critical[2];
+  const int nc = CubicCriticalPoints(c, critical);
+  for (int i = 0; i < nc; ++i)
+  {
+    const T f = EvaluateCubic(c, critical[i]);
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  }
+}
+
+/// A surface (or a pixel) of premultiplied colour Color and opacity Alpha.
+template <typename T>
+struct SurfaceColor
+{
+  Vec3<T> Color = Vec3<T>(T(0));
+  T Alpha = T(0);
+};
+
+/// The opacity function's value at s, clamp(u tau(s), 0, 1) (the opacity of the
+/// non-composite modes), and the premultiplied colour of a surface of that opacity.
+template <typename T>
+inline SurfaceColor<T> ValueColor(const TransferFunctionView<T>& tf, T s, T unitDistance)
+{
+  const IntervalLinear<T> tfi = IntervalFunctions(tf, IntervalStartingAt(tf, s, true));
+  SurfaceColor<T> surface;
+  surface.Alpha = std::min(std::max(unitDistance * tfi.Tau(s), T(0)), T(1));
+  surface.Color = surface.Alpha * tfi.Kappa(s);
+  return surface;
+}
+
+/// The integral over lambda in [la, lb] of tau(s) s, s = c(lambda): tau is linear in s
+/// within the interval, so the integrand is of degree 6, which the 4-point
+/// Gauss-Legendre rule integrates exactly.
+template <typename T>
+inline T WeightedScalarIntegral(const T c[4], T la, T lb, const IntervalLinear<T>& tfi)
+{
+  static const T nodes[4] = { T(0.0694318442029737), T(0.330009478207572), T(0.669990521792428),
+    T(0.930568155797026) };
+  static const T weights[4] = { T(0.173927422568727), T(0.326072577431273), T(0.326072577431273),
+    T(0.173927422568727) };
+  T sum = T(0);
+  for (int i = 0; i < 4; ++i)
+  {
+    const T s = EvaluateCubic(c, la + (lb - la) * nodes[i]);
+    sum += weights[i] * tfi.Tau(s) * s;
+  }
+  return (lb - la) * sum;
+}
+
+/// The part [enter, leave] of the monotone piece [la, lb] where the scalar is in
+/// [lo, hi]; false if there is none.
+template <typename T>
+inline bool ClipToScalarRange(const T c[4], T la, T lb, T lo, T hi, T& enter, T& leave)
+{
+  const T fa = EvaluateCubic(c, la);
+  const T fb = EvaluateCubic(c, lb);
+  const bool increasing = fb >= fa;
+  const T sLow = std::min(fa, fb);
+  const T sHigh = std::max(fa, fb);
+  if (sHigh < lo || sLow > hi)
+  {
+    return false;
+  }
+  // Where the clipped part has its low and its high scalar.
+  const T atLow = sLow >= lo ? (increasing ? la : lb) : FindCubicCrossing(c, la, lb, fa, fb, lo);
+  const T atHigh = sHigh <= hi ? (increasing ? lb : la) : FindCubicCrossing(c, la, lb, fa, fb, hi);
+  enter = increasing ? atLow : atHigh;
+  leave = increasing ? atHigh : atLow;
+  return leave > enter;
+}
+
+/**
+ * The moments of a cell segment of world length L for average and additive blending:
+ * moments[0] += the integral of tau(s) s over the world length, moments[1] += the
+ * length; with a `range` (average), both only where the scalar is in [range[0],
+ * range[1]]. The GLSL IntegrateSegment computes them in these modes (its VisitPiece).
+ */
+template <typename T>
+inline void SegmentMoments(const T c[4], T L, const TransferFunctionView<T>& tf, const T* range, T moments[2])
+{
+  if (tf.NumberOfNodes == 0 || !(L > T(0)))
+  {
+    return;
+  }
+  ForEachPiece(c, tf, [&](T la, T lb, int k) {
+    T enter = la, leave = lb;
+    if (range && !ClipToScalarRange(c, la, lb, range[0], range[1], enter, leave))
+    {
+      return;
+    }
+    if (leave > enter)
+    {
+      moments[0] += L * WeightedScalarIntegral(c, enter, leave, IntervalFunctions(tf, k));
+      moments[1] += L * (leave - enter);
+    }
+  });
+}
+
+/// Iso-values, ascending, without repeats.
+template <typename T>
+struct IsoValuesView
+{
+  int NumberOfValues = 0;
+  const T* Values = nullptr;
+};
+
+/// The iso-value interval of s: the number of values <= s.
+template <typename T>
+inline int IsoIndex(const IsoValuesView<T>& iso, T s)
+{
+  int index = 0;
+  for (int i = 0; i < iso.NumberOfValues; ++i)
+  {
+    index += iso.Values[i] <= s ? 1 : 0;
+  }
+  return index;
+}
+
+/// The field went from iso-value interval `index` to `target`: each value passed is a
+/// surface, composited front to back in the order passed.
+template <typename T>
+inline void CrossIsoValues(const IsoValuesView<T>& iso, const TransferFunctionView<T>& tf, T unitDistance,
+  int& index, int target, PieceResult<T>& acc)
+{
+  while (index != target && acc.Transmittance > T(0))
+  {
+    const T v = iso.Values[index < target ? index : index - 1];
+    index += index < target ? 1 : -1;
+    const SurfaceColor<T> surface = ValueColor(tf, v, unitDistance);
+    acc.Color += acc.Transmittance * surface.Color;
+    acc.Transmittance *= T(1) - surface.Alpha;
+  }
+}
+
+/// One segment's surfaces: the field's interval changes where the segment starts (a
+/// jump from where the last one ended) and at the end of each monotone piece.
+template <typename T>
+inline void CrossIsoValuesAlong(const T c[4], const IsoValuesView<T>& iso, const TransferFunctionView<T>& tf,
+  T unitDistance, int& index, PieceResult<T>& acc)
+{
+  CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, c[0]), acc);
+  T critical[2];
+  const int nc = CubicCriticalPoints(c, critical);
+  for (int i = 0; i < nc; ++i)
+  {
+    CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, EvaluateCubic(c, critical[i])), acc);
+  }
+  CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, EvaluateCubic(c, T(1))), acc);
+}
+
+//------------------------------------------------------------------------------
 // Ray / bilinear patch intersection
 //------------------------------------------------------------------------------
 

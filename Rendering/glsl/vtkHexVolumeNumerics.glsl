@@ -737,8 +737,8 @@ float PieceFront(PieceResult acc)
 uniform vec2 AverageScalarRange; // AverageIPScalarRange, mapped as the scalars are
 
 // Gauss-Legendre, 4 points on [0, 1]: exact to degree 7.
-const float kMomentNodes[4] = float[4](0.0694318442, 0.3300094782, 0.6699905218, 0.9305681558);
-const float kMomentWeights[4] = float[4](0.1739274226, 0.3260725774, 0.3260725774, 0.1739274226);
+const float kMomentNodes[4] = float[4](0.0694318442029737, 0.330009478207572, 0.669990521792428, 0.930568155797026);
+const float kMomentWeights[4] = float[4](0.173927422568727, 0.326072577431273, 0.326072577431273, 0.173927422568727);
 
 // The integral over lambda in [la, lb] of tau(s) s, s = c(lambda): tau is linear in s
 // within the interval, so the integrand is of degree 6 and the rule is exact.
@@ -765,16 +765,18 @@ vec2 ClipToScalarRange(vec4 c, float la, float lb, float lo, float hi)
   {
     return vec2(1.0, 0.0);
   }
-  float enter = sLow >= lo ? (increasing ? la : lb) : FindCubicCrossing(c, la, lb, fa, fb, lo);
-  float leave = sHigh <= hi ? (increasing ? lb : la) : FindCubicCrossing(c, la, lb, fa, fb, hi);
-  return increasing ? vec2(enter, leave) : vec2(leave, enter);
+  // Where the clipped part has its low and its high scalar.
+  float atLow = sLow >= lo ? (increasing ? la : lb) : FindCubicCrossing(c, la, lb, fa, fb, lo);
+  float atHigh = sHigh <= hi ? (increasing ? lb : la) : FindCubicCrossing(c, la, lb, fa, fb, hi);
+  return increasing ? vec2(atLow, atHigh) : vec2(atHigh, atLow);
 }
 #endif
 
 // What the piece walk does with each piece [la, lb] within one transfer-function
 // interval: integrate and composite it, or (average and additive blending) add the
 // moments of docs/blend-modes.md to acc.Color: x the integral of tau(s) s over the
-// world length, y the length (average: both within AverageScalarRange).
+// world length, y the length (average: both within AverageScalarRange), the visit of
+// the C++ SegmentMoments.
 void VisitPiece(vec4 c, float la, float lb, float L, IntervalLinear tfi, inout PieceResult acc)
 {
 #if HV_BLEND_MODE == HV_BLEND_AVERAGE || HV_BLEND_MODE == HV_BLEND_ADDITIVE

@@ -5,6 +5,7 @@ include("${VTK_DIR}/vtkTestingRenderingDriver.cmake")
 
 set(hexvolume_cxx_tests
   TestBilinearPatch.cxx
+  TestBlendNumerics.cxx
   TestHexahedraToTetrahedra.cxx
   TestHexahedraToTetrahedraRandom.cxx
   TestControlPointTable.cxx
