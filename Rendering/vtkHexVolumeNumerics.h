@@ -1163,17 +1163,28 @@ inline int IsoIndex(const IsoValuesView<T>& iso, T s)
   return index;
 }
 
-/// The field went from iso-value interval `index` to `target`: each value passed is a
-/// surface, composited front to back in the order passed.
+/// Surfaces unlit: the colour a surface of emitted colour kappa at lambda shows.
 template <typename T>
+struct Unlit
+{
+  Vec3<T> operator()(const Vec3<T>& kappa, T) const { return kappa; }
+};
+
+/// The field went from iso-value interval `index` to `target` over the monotone piece
+/// [la, lb] of the cubic c (la = lb: a jump): each value passed is a surface,
+/// composited front to back in the order passed; shade(kappa, lambda) lights it where
+/// it is crossed (the shader's ShadedKappa).
+template <typename T, typename Shade = Unlit<T>>
 inline void CrossIsoValues(const IsoValuesView<T>& iso, const TransferFunctionView<T>& tf, T unitDistance,
-  int& index, int target, PieceResult<T>& acc)
+  int& index, int target, const T c[4], T la, T lb, PieceResult<T>& acc, const Shade& shade = Shade())
 {
   while (index != target && acc.Transmittance > T(0))
   {
     const T v = iso.Values[index < target ? index : index - 1];
     index += index < target ? 1 : -1;
-    const SurfaceColor<T> surface = ValueColor(tf, v, unitDistance);
+    SurfaceColor<T> surface = ValueColor(tf, v, unitDistance);
+    const T lambda = lb > la ? FindCubicCrossing(c, la, lb, EvaluateCubic(c, la), EvaluateCubic(c, lb), v) : la;
+    surface.Color = surface.Alpha > T(0) ? surface.Alpha * shade(surface.Color / surface.Alpha, lambda) : Vec3<T>(T(0));
     acc.Color += acc.Transmittance * surface.Color;
     acc.Transmittance *= T(1) - surface.Alpha;
   }
@@ -1181,18 +1192,149 @@ inline void CrossIsoValues(const IsoValuesView<T>& iso, const TransferFunctionVi
 
 /// One segment's surfaces: the field's interval changes where the segment starts (a
 /// jump from where the last one ended) and at the end of each monotone piece.
-template <typename T>
+template <typename T, typename Shade = Unlit<T>>
 inline void CrossIsoValuesAlong(const T c[4], const IsoValuesView<T>& iso, const TransferFunctionView<T>& tf,
-  T unitDistance, int& index, PieceResult<T>& acc)
+  T unitDistance, int& index, PieceResult<T>& acc, const Shade& shade = Shade())
 {
-  CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, c[0]), acc);
+  CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, c[0]), c, T(0), T(0), acc, shade);
   T critical[2];
   const int nc = CubicCriticalPoints(c, critical);
-  for (int i = 0; i < nc; ++i)
+  T start = T(0);
+  for (int i = 0; i <= nc; ++i)
   {
-    CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, EvaluateCubic(c, critical[i])), acc);
+    const T end = i < nc ? critical[i] : T(1);
+    CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, EvaluateCubic(c, end)), c, start, end, acc, shade);
+    start = end;
   }
-  CrossIsoValues(iso, tf, unitDistance, index, IsoIndex(iso, EvaluateCubic(c, T(1))), acc);
+}
+
+//------------------------------------------------------------------------------
+// Shading (docs/blend-modes.md, section Shading): VTK's volume lighting model
+//------------------------------------------------------------------------------
+
+/// One light, in world coordinates, its colours scaled by its intensity.
+template <typename T>
+struct Light
+{
+  Vec3<T> Direction = Vec3<T>(T(0), T(0), T(-1)); // the way the light travels (a spot's axis)
+  Vec3<T> Position = Vec3<T>(T(0));               // positional lights
+  Vec3<T> Ambient = Vec3<T>(T(0));
+  Vec3<T> Diffuse = Vec3<T>(T(1));
+  Vec3<T> Specular = Vec3<T>(T(1));
+  Vec3<T> Attenuation = Vec3<T>(T(1), T(0), T(0)); // constant, linear, quadratic
+  T ConeAngle = T(180);                             // degrees; <= 90: a spot
+  T Exponent = T(1);
+  bool Positional = false;
+};
+
+constexpr int kMaxLights = 8;
+
+/// The volume property's material and the renderer's lights.
+template <typename T>
+struct LightingModel
+{
+  T Ambient = T(0.1);
+  T Diffuse = T(0.7);
+  T Specular = T(0.2);
+  T SpecularPower = T(10);
+  bool TwoSided = true;
+  bool Headlight = false; // one light, a headlight: VTK's default lighting
+  int NumberOfLights = 0;
+  Light<T> Lights[kMaxLights];
+};
+
+/**
+ * The colour of a sample of emitted colour `kappa` lit as vtkGPUVolumeRayCastMapper
+ * lights it (vtkVolumeShaderComposer's computeLighting): `normal` is the unit gradient
+ * of the field in world coordinates (zero where there is none), `ray` the unit
+ * direction from the eye through the sample, `position` the sample (world). With one
+ * headlight, ambient * kappa + diffuse |N.L| Ld kappa + specular (V.R)^p Ls; with other
+ * lights, the sum over them of their ambient, diffuse and specular terms, positional
+ * lights attenuated and coned.
+ */
+template <typename T>
+inline Vec3<T> ShadeColor(
+  const LightingModel<T>& m, const Vec3<T>& kappa, const Vec3<T>& normal, const Vec3<T>& ray, const Vec3<T>& position)
+{
+  if (m.Headlight)
+  {
+    T nDotL = glm::dot(normal, -ray);
+    const Vec3<T> r = glm::normalize(T(2) * nDotL * normal + ray);
+    const T vDotR = glm::dot(r, -ray);
+    if (nDotL < T(0) && m.TwoSided)
+    {
+      nDotL = -nDotL;
+    }
+    Vec3<T> color = m.Ambient * kappa;
+    if (nDotL > T(0))
+    {
+      color += nDotL * m.Diffuse * m.Lights[0].Diffuse * kappa;
+      color += std::pow(std::max(vDotR, T(0)), m.SpecularPower) * m.Specular * m.Lights[0].Specular;
+    }
+    return color;
+  }
+  Vec3<T> ambient(T(0)), diffuse(T(0)), specular(T(0));
+  for (int i = 0; i < m.NumberOfLights; ++i)
+  {
+    const Light<T>& light = m.Lights[i];
+    T attenuation = T(1);
+    Vec3<T> toward = light.Direction; // the way the light travels at the sample
+    if (light.Positional)
+    {
+      const Vec3<T> fromLight = position - light.Position;
+      const T distance = glm::length(fromLight);
+      toward = distance > T(0) ? fromLight / distance : light.Direction;
+      attenuation = T(1) /
+        (light.Attenuation.x + light.Attenuation.y * distance + light.Attenuation.z * distance * distance);
+      if (light.ConeAngle <= T(90))
+      {
+        const T coneDot = glm::dot(toward, light.Direction);
+        attenuation = coneDot >= std::cos(light.ConeAngle * T(0.017453292519943295))
+          ? attenuation * std::pow(coneDot, light.Exponent)
+          : T(0);
+      }
+    }
+    T nDotL = glm::dot(normal, toward);
+    if (nDotL < T(0) && m.TwoSided)
+    {
+      nDotL = -nDotL;
+    }
+    if (nDotL > T(0))
+    {
+      diffuse += std::max(T(0), attenuation * nDotL) * light.Diffuse;
+      const Vec3<T> r = glm::normalize(T(2) * nDotL * normal - toward);
+      T rDotV = glm::dot(ray, r);
+      if (rDotV < T(0) && m.TwoSided && light.Positional)
+      {
+        rDotV = -rDotV;
+      }
+      if (rDotV > T(0))
+      {
+        specular += attenuation * std::pow(rDotV, m.SpecularPower) * light.Specular;
+      }
+    }
+    ambient += light.Ambient;
+  }
+  return m.Ambient * ambient + m.Diffuse * diffuse * kappa + m.Specular * specular;
+}
+
+/// The world normal of the trilinear field `a` of a cell of corner coefficients `ax`
+/// at parametric p: the gradient J^-T grad_p f, mapped by `normalMatrix` (the inverse
+/// transpose of the model-to-world matrix) and normalized; zero where the gradient
+/// vanishes or the cell is singular there.
+template <typename T>
+inline Vec3<T> FieldNormal(const T a[8], const Vec3<T> ax[8], const Vec3<T>& p, const Mat3<T>& normalMatrix)
+{
+  const Mat3<T> J = TrilinearJacobian(ax, p);
+  const T det = glm::determinant(J);
+  const T scale = glm::length(J[0]) * glm::length(J[1]) * glm::length(J[2]);
+  if (!(std::abs(det) > T(1e-6) * scale))
+  {
+    return Vec3<T>(T(0));
+  }
+  const Vec3<T> g = normalMatrix * (glm::inverse(glm::transpose(J)) * TrilinearGradient(a, p));
+  const T length = glm::length(g);
+  return length > T(0) && std::isfinite(length) ? g / length : Vec3<T>(T(0));
 }
 
 //------------------------------------------------------------------------------

@@ -2,6 +2,11 @@
 
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMatrix4x4.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
 #include "vtkHexVolumeNumerics.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralMesh.h"
@@ -121,8 +126,15 @@ public:
   int DefinedOrder = -1;
   bool DefinedErrorControl = false;
   int DefinedBlendMode = -1;
+  bool DefinedShade = false;
   // ISOSURFACE_BLEND: the volume property's iso-values, ascending, without repeats.
   std::vector<double> IsoValues;
+  // Shading (composite and isosurface blending, the property's Shade on): the material
+  // and lights, normals and points to world.
+  bool Shade = false;
+  hvn::LightingModel<float> Lighting;
+  glm::mat3 WorldNormalMatrix = glm::mat3(1.0f);
+  glm::mat4 ModelToWorld = glm::mat4(1.0f);
   unsigned long DefinedLayout = 0;
   // Error control: the mesh's bounding box (centred), the transfer function's largest
   // ScalarSensitivity (mapped scalars), where the curved-cell bits start.
@@ -477,7 +489,7 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   const unsigned long layout = this->GetMeshLayoutVersion();
   if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder &&
     impl.DefinedErrorControl == errorControl && impl.DefinedLayout == layout &&
-    impl.DefinedBlendMode == this->BlendMode)
+    impl.DefinedBlendMode == this->BlendMode && impl.DefinedShade == impl.Shade)
   {
     return impl.Definitions;
   }
@@ -522,7 +534,12 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   d += Passes::Define("HV_BLEND_ADDITIVE", vtkVolumeMapper::ADDITIVE_BLEND);
   d += Passes::Define("HV_BLEND_ISOSURFACE", vtkVolumeMapper::ISOSURFACE_BLEND);
   d += Passes::Define("HV_BLEND_MODE", this->BlendMode);
+  if (impl.Shade)
+  {
+    d += Passes::Define("HV_SHADE", 1);
+  }
   impl.DefinedBlendMode = this->BlendMode;
+  impl.DefinedShade = impl.Shade;
   impl.Definitions = d;
   impl.DefinedErrorControl = errorControl;
   impl.DefinedMethod = this->IntegrationMethod;
@@ -536,6 +553,7 @@ void vtkHexahedralRayCastMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniformi("CellScalars", this->Impl->Mesh->GetCellScalars() ? 1 : 0);
   program->SetUniformf("PatchSlack", 1e-4f);
   this->SetBlendParameters(program);
+  this->SetShadingParameters(program);
   if (this->ErrorTolerance > 0.0)
   {
     const Internals& impl = *this->Impl;
@@ -556,8 +574,9 @@ bool vtkHexahedralRayCastMapper::IsSupportedBlendMode(int mode)
   return mode >= vtkVolumeMapper::COMPOSITE_BLEND && mode <= vtkVolumeMapper::ISOSURFACE_BLEND;
 }
 
-bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkVolumeProperty* property)
+bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkRenderer* ren, vtkVolume* vol)
 {
+  vtkVolumeProperty* property = vol->GetProperty();
   if (!IsSupportedBlendMode(this->BlendMode))
   {
     vtkErrorMacro("Blend mode " << this->BlendMode
@@ -565,6 +584,7 @@ bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkVolumeProperty* property)
                                    "isosurface: 0 to 5); nothing is drawn.");
     return false;
   }
+  this->PrepareShading(ren, vol);
   std::vector<double>& values = this->Impl->IsoValues;
   values.clear();
   if (this->BlendMode != vtkVolumeMapper::ISOSURFACE_BLEND)
@@ -595,6 +615,142 @@ bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkVolumeProperty* property)
     values.resize(kMaxIsoValues);
   }
   return true;
+}
+
+// VTK shades composite and isosurface blending (vtkVolumeShaderComposer); the lights
+// are the renderer's that are on, in world coordinates, as vtkGPUVolumeRayCastMapper
+// takes them: one headlight alone is its default lighting.
+void vtkHexahedralRayCastMapper::PrepareShading(vtkRenderer* ren, vtkVolume* vol)
+{
+  Internals& impl = *this->Impl;
+  vtkVolumeProperty* property = vol->GetProperty();
+  // The transfer function is the property's component 0 (vtkMeshRayCastMapper), its
+  // material too.
+  impl.Shade = property->GetShade(0) != 0 &&
+    (this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND || this->BlendMode == vtkVolumeMapper::ISOSURFACE_BLEND);
+  if (!impl.Shade)
+  {
+    return;
+  }
+  hvn::LightingModel<float>& m = impl.Lighting;
+  m.Ambient = static_cast<float>(property->GetAmbient(0));
+  m.Diffuse = static_cast<float>(property->GetDiffuse(0));
+  m.Specular = static_cast<float>(property->GetSpecular(0));
+  m.SpecularPower = static_cast<float>(property->GetSpecularPower(0));
+  m.TwoSided = ren->GetTwoSidedLighting() != 0;
+  m.NumberOfLights = 0;
+  int on = 0;
+  bool headlight = false;
+  vtkLightCollection* lights = ren->GetLights();
+  vtkCollectionSimpleIterator it;
+  lights->InitTraversal(it);
+  for (vtkLight* light = lights->GetNextLight(it); light; light = lights->GetNextLight(it))
+  {
+    if (!light->GetSwitch())
+    {
+      continue;
+    }
+    ++on;
+    headlight = light->LightTypeIsHeadlight();
+    if (m.NumberOfLights == hvn::kMaxLights)
+    {
+      continue;
+    }
+    hvn::Light<float>& l = m.Lights[m.NumberOfLights++];
+    double position[3], focal[3];
+    light->GetTransformedPosition(position);
+    light->GetTransformedFocalPoint(focal);
+    const glm::dvec3 axis = glm::dvec3(focal[0], focal[1], focal[2]) - glm::dvec3(position[0], position[1], position[2]);
+    const double axisLength = glm::length(axis);
+    l.Direction = glm::vec3(axisLength > 0.0 ? axis / axisLength : glm::dvec3(0.0, 0.0, -1.0));
+    l.Position = glm::vec3(position[0], position[1], position[2]);
+    const double intensity = light->GetIntensity();
+    auto scaled = [intensity](const double* rgb) { return glm::vec3(glm::dvec3(rgb[0], rgb[1], rgb[2]) * intensity); };
+    l.Ambient = scaled(light->GetAmbientColor());
+    l.Diffuse = scaled(light->GetDiffuseColor());
+    l.Specular = scaled(light->GetSpecularColor());
+    const double* attenuation = light->GetAttenuationValues();
+    l.Attenuation = glm::vec3(attenuation[0], attenuation[1], attenuation[2]);
+    l.ConeAngle = static_cast<float>(light->GetConeAngle());
+    l.Exponent = static_cast<float>(light->GetExponent());
+    l.Positional = light->GetPositional() != 0;
+  }
+  if (on > hvn::kMaxLights)
+  {
+    vtkWarningMacro("Shading uses the first " << hvn::kMaxLights << " of the renderer's " << on << " lights.");
+  }
+  m.Headlight = on == 1 && headlight;
+  // Normals to world: the inverse transpose of the volume's linear part; sample points
+  // from the centred model coordinates the GPU works in.
+  vtkMatrix4x4* matrix = vol->GetMatrix();
+  glm::dmat3 linear;
+  glm::dmat4 modelToWorld(1.0);
+  for (int row = 0; row < 3; ++row)
+  {
+    for (int col = 0; col < 3; ++col)
+    {
+      linear[col][row] = matrix->GetElement(row, col);
+    }
+  }
+  const double* center = this->GetMeshCenter();
+  for (int row = 0; row < 4; ++row)
+  {
+    for (int col = 0; col < 4; ++col)
+    {
+      modelToWorld[col][row] = matrix->GetElement(row, col);
+    }
+  }
+  modelToWorld[3] = modelToWorld * glm::dvec4(center[0], center[1], center[2], 1.0); // x + center, then the matrix
+  impl.WorldNormalMatrix = glm::mat3(glm::inverse(glm::transpose(linear)));
+  impl.ModelToWorld = glm::mat4(modelToWorld);
+}
+
+void vtkHexahedralRayCastMapper::SetShadingParameters(vtkShaderProgram* program)
+{
+  const Internals& impl = *this->Impl;
+  if (!impl.Shade)
+  {
+    return;
+  }
+  const hvn::LightingModel<float>& m = impl.Lighting;
+  const float material[4] = { m.Ambient, m.Diffuse, m.Specular, m.SpecularPower };
+  program->SetUniform4f("Material", material);
+  program->SetUniformi("TwoSidedLighting", m.TwoSided ? 1 : 0);
+  program->SetUniformi("Headlight", m.Headlight ? 1 : 0);
+  program->SetUniformi("NumberOfLights", m.NumberOfLights);
+  std::array<float, 3 * hvn::kMaxLights> direction{}, position{}, ambient{}, diffuse{}, specular{}, attenuation{};
+  std::array<float, hvn::kMaxLights> cone{}, exponent{};
+  std::array<int, hvn::kMaxLights> positional{};
+  for (int i = 0; i < m.NumberOfLights; ++i)
+  {
+    const hvn::Light<float>& l = m.Lights[i];
+    for (int k = 0; k < 3; ++k)
+    {
+      direction[3 * i + k] = l.Direction[k];
+      position[3 * i + k] = l.Position[k];
+      ambient[3 * i + k] = l.Ambient[k];
+      diffuse[3 * i + k] = l.Diffuse[k];
+      specular[3 * i + k] = l.Specular[k];
+      attenuation[3 * i + k] = l.Attenuation[k];
+    }
+    cone[i] = l.ConeAngle;
+    exponent[i] = l.Exponent;
+    positional[i] = l.Positional ? 1 : 0;
+  }
+  auto vec3s = [&](const char* name, const std::array<float, 3 * hvn::kMaxLights>& values) {
+    program->SetUniform3fv(name, hvn::kMaxLights, reinterpret_cast<const float(*)[3]>(values.data()));
+  };
+  vec3s("LightDirection", direction);
+  vec3s("LightPosition", position);
+  vec3s("LightAmbient", ambient);
+  vec3s("LightDiffuse", diffuse);
+  vec3s("LightSpecular", specular);
+  vec3s("LightAttenuation", attenuation);
+  program->SetUniform1fv("LightConeAngle", hvn::kMaxLights, cone.data());
+  program->SetUniform1fv("LightExponent", hvn::kMaxLights, exponent.data());
+  program->SetUniform1iv("LightPositional", hvn::kMaxLights, positional.data());
+  program->SetUniformMatrix3x3("WorldNormalMatrix", const_cast<float*>(&impl.WorldNormalMatrix[0][0]));
+  program->SetUniformMatrix4x4("ModelToWorld", const_cast<float*>(&impl.ModelToWorld[0][0]));
 }
 
 bool vtkHexahedralRayCastMapper::BlendModeNeedsOpacity() const

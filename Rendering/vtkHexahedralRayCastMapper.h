@@ -129,9 +129,11 @@ protected:
   void UploadTables(vtkLinearizedTransferFunction* transferFunction) override;
   void AppendCurvedCells(vtkLinearizedTransferFunction* transferFunction, std::vector<uint32_t>& bits);
   std::string GetShaderDefinitions() override;
-  bool PrepareBlendMode(vtkVolumeProperty* property) override;
+  bool PrepareBlendMode(vtkRenderer* ren, vtkVolume* vol) override;
+  void PrepareShading(vtkRenderer* ren, vtkVolume* vol);
   bool BlendModeNeedsOpacity() const override;
   void SetBlendParameters(vtkShaderProgram* program);
+  void SetShadingParameters(vtkShaderProgram* program);
   void SetShaderParameters(vtkShaderProgram* program) override;
   unsigned int GetBoundaryMode() const override;
   long long GetNumberOfBoundaryVertices() const override;

@@ -183,7 +183,7 @@ void vtkMeshRayCastMapper::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 // Context, input, and every upload the frame needs; false when nothing is drawn.
-bool vtkMeshRayCastMapper::PrepareBlendMode(vtkVolumeProperty*)
+bool vtkMeshRayCastMapper::PrepareBlendMode(vtkRenderer*, vtkVolume*)
 {
   if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
   {
@@ -220,7 +220,7 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("The volume has no property.");
     return false;
   }
-  if (!this->PrepareBlendMode(property))
+  if (!this->PrepareBlendMode(ren, vol))
   {
     return false;
   }

@@ -260,11 +260,12 @@ protected:
   /// (GL_POINTS or GL_TRIANGLES, and how many vertices).
   virtual std::string GetShaderDefinitions() = 0;
   /**
-   * Whether the frame can be drawn with the current BlendMode and `property` (its
-   * iso-values for ISOSURFACE_BLEND); false after an error or warning saying why, and
-   * nothing is drawn. This class supports COMPOSITE_BLEND only.
+   * Whether the frame can be drawn with the current BlendMode and the volume's
+   * property (its iso-values for ISOSURFACE_BLEND, its shading and the renderer's
+   * lights); false after an error or warning saying why, and nothing is drawn. This
+   * class supports COMPOSITE_BLEND only, unshaded.
    */
-  virtual bool PrepareBlendMode(vtkVolumeProperty* property);
+  virtual bool PrepareBlendMode(vtkRenderer* ren, vtkVolume* vol);
   /// Whether this blend mode draws nothing where the transfer function is transparent.
   virtual bool BlendModeNeedsOpacity() const { return true; }
   virtual void SetShaderParameters(vtkShaderProgram* program) = 0;

@@ -444,6 +444,142 @@ void StepCursor(inout IntervalCursor cursor, bool increasing)
 }
 
 //------------------------------------------------------------------------------
+// Shading (vtkVolumeProperty::ShadeOn; docs/blend-modes.md): VTK's volume lighting
+//------------------------------------------------------------------------------
+#ifdef HV_SHADE
+const int kMaxLights = 8;
+uniform vec4 Material; // the property's ambient, diffuse, specular, specular power
+uniform int TwoSidedLighting;
+uniform int Headlight; // one light, a headlight: VTK's default lighting
+uniform int NumberOfLights;
+uniform vec3 LightDirection[kMaxLights]; // world; the way the light travels
+uniform vec3 LightPosition[kMaxLights];
+uniform vec3 LightAmbient[kMaxLights];   // colours times intensity
+uniform vec3 LightDiffuse[kMaxLights];
+uniform vec3 LightSpecular[kMaxLights];
+uniform vec3 LightAttenuation[kMaxLights];
+uniform float LightConeAngle[kMaxLights];
+uniform float LightExponent[kMaxLights];
+uniform int LightPositional[kMaxLights];
+uniform mat3 WorldNormalMatrix; // inverse transpose of ModelToWorldLinear
+uniform mat4 ModelToWorld;      // centred model coordinates to world
+
+vec3 TrilinearGradient(float a[8], vec3 p)
+{
+  return vec3(a[1] + a[4] * p.y + a[5] * p.z + a[7] * p.y * p.z, a[2] + a[4] * p.x + a[6] * p.z + a[7] * p.x * p.z,
+    a[3] + a[5] * p.x + a[6] * p.y + a[7] * p.x * p.y);
+}
+
+// ShadeColor of the C++ (the lighting model of vtkGPUVolumeRayCastMapper).
+vec3 ShadeColor(vec3 kappa, vec3 normal, vec3 ray, vec3 position)
+{
+  if (Headlight != 0)
+  {
+    float nDotL = dot(normal, -ray);
+    vec3 r = normalize(2.0 * nDotL * normal + ray);
+    float vDotR = dot(r, -ray);
+    if (nDotL < 0.0 && TwoSidedLighting != 0)
+    {
+      nDotL = -nDotL;
+    }
+    vec3 color = Material.x * kappa;
+    if (nDotL > 0.0)
+    {
+      color += nDotL * Material.y * LightDiffuse[0] * kappa;
+      color += pow(max(vDotR, 0.0), Material.w) * Material.z * LightSpecular[0];
+    }
+    return color;
+  }
+  vec3 ambient = vec3(0.0);
+  vec3 diffuse = vec3(0.0);
+  vec3 specular = vec3(0.0);
+  for (int i = 0; i < NumberOfLights; ++i)
+  {
+    float attenuation = 1.0;
+    vec3 toward = LightDirection[i];
+    bool positional = LightPositional[i] != 0;
+    if (positional)
+    {
+      vec3 fromLight = position - LightPosition[i];
+      float distance = length(fromLight);
+      toward = distance > 0.0 ? fromLight / distance : LightDirection[i];
+      vec3 k = LightAttenuation[i];
+      attenuation = 1.0 / (k.x + k.y * distance + k.z * distance * distance);
+      if (LightConeAngle[i] <= 90.0)
+      {
+        float coneDot = dot(toward, LightDirection[i]);
+        attenuation = coneDot >= cos(radians(LightConeAngle[i])) ? attenuation * pow(coneDot, LightExponent[i]) : 0.0;
+      }
+    }
+    float nDotL = dot(normal, toward);
+    if (nDotL < 0.0 && TwoSidedLighting != 0)
+    {
+      nDotL = -nDotL;
+    }
+    if (nDotL > 0.0)
+    {
+      diffuse += max(0.0, attenuation * nDotL) * LightDiffuse[i];
+      vec3 r = normalize(2.0 * nDotL * normal - toward);
+      float rDotV = dot(ray, r);
+      if (rDotV < 0.0 && TwoSidedLighting != 0 && positional)
+      {
+        rDotV = -rDotV;
+      }
+      if (rDotV > 0.0)
+      {
+        specular += attenuation * pow(rDotV, Material.w) * LightSpecular[i];
+      }
+    }
+    ambient += LightAmbient[i];
+  }
+  return Material.x * ambient + Material.y * diffuse * kappa + Material.z * specular;
+}
+
+// FieldNormal of the C++.
+vec3 FieldNormal(float a[8], vec3 ax[8], vec3 p)
+{
+  mat3 J = TrilinearJacobian(ax, p);
+  float det = determinant(J);
+  float scale = length(J[0]) * length(J[1]) * length(J[2]);
+  if (!(abs(det) > 1e-6 * scale))
+  {
+    return vec3(0.0);
+  }
+  vec3 g = WorldNormalMatrix * (inverse(transpose(J)) * TrilinearGradient(a, p));
+  float len = length(g);
+  return len > 0.0 && !isinf(len) ? g / len : vec3(0.0);
+}
+
+// The segment being integrated, for the normals of its samples: the field and corner
+// coefficients of its cell, its straight parametric path P0 + lambda DP, its model
+// points X0 + lambda DX, and the ray's world direction (set by the including shader).
+struct ShadedSegment
+{
+  float A[8];
+  vec3 AX[8];
+  vec3 P0;
+  vec3 DP;
+  vec3 X0;
+  vec3 DX;
+  vec3 Ray;
+};
+ShadedSegment Shading;
+#endif
+
+// The colour a sample of emitted colour kappa at lambda of the segment shows: lit, with
+// shading, else kappa itself.
+vec3 ShadedKappa(vec3 kappa, float lambda)
+{
+#ifdef HV_SHADE
+  vec3 p = clamp(Shading.P0 + lambda * Shading.DP, vec3(0.0), vec3(1.0));
+  vec3 position = (ModelToWorld * vec4(Shading.X0 + lambda * Shading.DX, 1.0)).xyz;
+  return ShadeColor(kappa, FieldNormal(Shading.A, Shading.AX, p), Shading.Ray, position);
+#else
+  return kappa;
+#endif
+}
+
+//------------------------------------------------------------------------------
 // Integration of one piece
 //------------------------------------------------------------------------------
 struct PieceResult
@@ -499,7 +635,7 @@ PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, Int
     float depthToX = L * x * (e0 + x * (e1 / 2.0 + x * (e2 / 3.0 + x * e3 / 4.0)));
     float weight = estimate ? EstimateWeights[i] : QuadratureWeights[i];
     result.Color += (0.5 * h * L * weight * tau * exp(-max(depthToX, 0.0))) *
-      IntervalKappa(tfi, s);
+      ShadedKappa(IntervalKappa(tfi, s), la + x);
   }
   return result;
 }
@@ -591,7 +727,8 @@ PieceResult IntegratePieceLinear(vec4 c, float la, float lb, float L, IntervalLi
     return EmptyPiece();
   }
   float psi = LookupPsi(tauF * D, tauB * D);
-  return PartialPreIntegration(IntervalKappa(tfi, sF), IntervalKappa(tfi, sB), tauF, tauB, D, psi);
+  return PartialPreIntegration(
+    ShadedKappa(IntervalKappa(tfi, sF), la), ShadedKappa(IntervalKappa(tfi, sB), lb), tauF, tauB, D, psi);
 }
 
 #ifdef HV_ERROR_CONTROL
@@ -897,15 +1034,21 @@ int IsoIndex(float s)
   return index;
 }
 
-// The field went from iso-value interval `index` to `target`: each value passed is a
-// surface, composited front to back in the order passed.
-void CrossIsoValues(inout int index, int target, float unitDistance, inout PieceResult acc)
+// The field went from iso-value interval `index` to `target` over the monotone piece
+// [la, lb] of the cubic c (la = lb: a jump): each value passed is a surface,
+// composited front to back in the order passed, lit (shading) where it is crossed.
+void CrossIsoValues(inout int index, int target, vec4 c, float la, float lb, float unitDistance,
+  inout PieceResult acc)
 {
   for (; index != target && acc.Transmittance > 0.0;)
   {
     float v = IsoValues[index < target ? index : index - 1];
     index += index < target ? 1 : -1;
     vec4 surface = ValueColor(v, unitDistance);
+#ifdef HV_SHADE
+    float lambda = lb > la ? FindCubicCrossing(c, la, lb, EvaluateCubic(c, la), EvaluateCubic(c, lb), v) : la;
+    surface.rgb = surface.a > 0.0 ? surface.a * ShadedKappa(surface.rgb / surface.a, lambda) : vec3(0.0);
+#endif
     acc.Color += acc.Transmittance * surface.rgb;
     acc.Transmittance *= 1.0 - surface.a;
   }
@@ -915,18 +1058,16 @@ void CrossIsoValues(inout int index, int target, float unitDistance, inout Piece
 // from where the last one ended) and at the end of each monotone piece.
 void CrossIsoValuesAlong(vec4 c, inout int index, float unitDistance, inout PieceResult acc)
 {
-  CrossIsoValues(index, IsoIndex(c.x), unitDistance, acc);
+  CrossIsoValues(index, IsoIndex(c.x), c, 0.0, 0.0, unitDistance, acc);
   vec2 critical;
   int nc = CubicCriticalPoints(c, critical);
-  if (nc > 0)
+  float start = 0.0;
+  for (int i = 0; i <= nc; ++i)
   {
-    CrossIsoValues(index, IsoIndex(EvaluateCubic(c, critical.x)), unitDistance, acc);
+    float end = i < nc ? (i == 0 ? critical.x : critical.y) : 1.0;
+    CrossIsoValues(index, IsoIndex(EvaluateCubic(c, end)), c, start, end, unitDistance, acc);
+    start = end;
   }
-  if (nc > 1)
-  {
-    CrossIsoValues(index, IsoIndex(EvaluateCubic(c, critical.y)), unitDistance, acc);
-  }
-  CrossIsoValues(index, IsoIndex(EvaluateCubic(c, 1.0)), unitDistance, acc);
 }
 #endif
 

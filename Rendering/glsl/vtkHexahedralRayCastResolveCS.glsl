@@ -331,6 +331,30 @@ void BlendSegment(inout Ray r, vec4 c, float L)
 #endif
 }
 
+#ifdef HV_SHADE
+// Shading's view of the segment from (t0, p0) to (t1, p1) through cell c of field a.
+void BeginShadedSegment(Cell c, float a[8], vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1)
+{
+  Shading.A = a;
+  TrilinearCoefficientsVec(c.X, Shading.AX);
+  Shading.P0 = p0;
+  Shading.DP = p1 - p0;
+  Shading.X0 = o + t0 * d;
+  Shading.DX = (t1 - t0) * d;
+  Shading.Ray = normalize(ModelToWorldLinear * d);
+}
+
+// The part [l0, l1] of `whole` (a curved cell's part: its normals are taken on the
+// straight parametric path).
+void ShadePart(ShadedSegment whole, float l0, float l1)
+{
+  Shading.P0 = whole.P0 + l0 * whole.DP;
+  Shading.DP = (l1 - l0) * whole.DP;
+  Shading.X0 = whole.X0 + l0 * whole.DX;
+  Shading.DX = (l1 - l0) * whole.DX;
+}
+#endif
+
 // The pixel of the ray (premultiplied RGBA).
 vec4 BlendPixel(Ray r)
 {
@@ -383,10 +407,16 @@ void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float
     return;
   }
   float fStart = straight.x;
+#ifdef HV_SHADE
+  ShadedSegment whole = Shading;
+#endif
   for (int k = 0; k < parts && r.Acc.Transmittance > MinimumTransmittance; ++k)
   {
     float l0 = float(k) / float(parts);
     float l1 = float(k + 1) / float(parts);
+#ifdef HV_SHADE
+    ShadePart(whole, l0, l1);
+#endif
     float samples[4];
     samples[0] = fStart;
     samples[1] = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, mix(l0, l1, 1.0 / 3.0), straight);
@@ -520,6 +550,9 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
   float field[8];
   if ((!SkipsEmptyCells() || CellIsVisible(cell)) && SegmentCubic(cell, c, o, d, t0, t1, p0, p1, cubic, field))
   {
+#ifdef HV_SHADE
+    BeginShadedSegment(c, field, o, d, t0, t1, p0, p1);
+#endif
 #ifdef HV_ERROR_CONTROL
     FrontTransmittance = r.Acc.Transmittance;
     if (CellScalars == 0 && !c.Collapsed && CellIsCurved(cell))

@@ -16,6 +16,8 @@
 #include "vtkDoubleArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
+#include "vtkLight.h"
+#include "vtkLinearizedTransferFunction.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkVolumeMapper.h"
@@ -249,6 +251,84 @@ int ThinIsosurface(int size, const std::string& outputDirectory)
   return EXIT_SUCCESS;
 }
 
+/// Mean of the red channel over the pixels of one half of the image (right or left)
+/// that are lit at all.
+double MeanRed(vtkImageData* image, int size, bool right)
+{
+  const unsigned char* p = static_cast<unsigned char*>(image->GetScalarPointer());
+  double sum = 0.0;
+  int count = 0;
+  for (int j = 0; j < size; ++j)
+  {
+    for (int i = right ? size / 2 : 0; i < (right ? size : size / 2); ++i)
+    {
+      const unsigned char* pixel = p + 3 * (i + size * j);
+      if (pixel[0] | pixel[1] | pixel[2])
+      {
+        sum += pixel[0];
+        ++count;
+      }
+    }
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
+int Shading(int size)
+{
+  // One blob in the middle: its gradient points to its centre.
+  auto blob = [](double x, double y, double z) { return std::exp(-6.0 * (x * x + y * y + z * z)); };
+  vtkSmartPointer<vtkImageData> image = NodeGrid(17, blob);
+  vtkSmartPointer<vtkUnstructuredGrid> hexes = Hexahedra(image);
+  hvtest::MapperScene scene(size, size);
+  scene.Window->SetMultiSamples(0);
+  scene.Mapper->SetInputData(hexes);
+  RampProperty(scene.Property, 0.8);
+  scene.Property->ShadeOn();
+  scene.Property->SetAmbient(0.2);
+  scene.Property->SetDiffuse(0.8);
+  scene.Property->SetSpecular(0.3);
+  scene.Property->SetSpecularPower(20.0);
+  const double bounds[6] = { -0.5, 0.5, -0.5, 0.5, -0.5, 0.5 };
+  hvtest::AimCamera(scene.Camera(), bounds, 0.0, 0.0); // looking along +y, x to the right
+  // The default headlight, shaded against unshaded, and against VTK's image ray caster.
+  vtkSmartPointer<vtkImageData> headlit = scene.Render();
+  scene.Property->ShadeOff();
+  vtkSmartPointer<vtkImageData> flat = scene.Render();
+  scene.Property->ShadeOn();
+  vtkNew<vtkVolumeProperty> imageProperty;
+  vtkLinearizedTransferFunction::ToImageMapperConvention(scene.Property, 0.0, 1.0, imageProperty);
+  imageProperty->ShadeOn();
+  imageProperty->SetAmbient(0.2);
+  imageProperty->SetDiffuse(0.8);
+  imageProperty->SetSpecular(0.3);
+  imageProperty->SetSpecularPower(20.0);
+  imageProperty->SetInterpolationTypeToLinear();
+  vtkSmartPointer<vtkImageData> theirs = RenderVTK(
+    image, imageProperty, scene.Camera(), size, vtkVolumeMapper::COMPOSITE_BLEND, 1.0 / 256.0);
+  const hvtest::ImageErrors e = hvtest::Compare8Bit(headlit, theirs);
+  const hvtest::ImageErrors change = hvtest::Compare8Bit(headlit, flat);
+  std::cout << "shaded (headlight): against unshaded RMSE " << change.RMSE << "/255; against vtkGPUVolumeRayCastMapper "
+            << "(central-difference gradients) RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255\n";
+  HV_CHECK(change.RMSE > 5.0, "shading changed the image by only " << change.RMSE << "/255 RMSE");
+  HV_CHECK(e.RMSE <= 6.0, "shaded, against VTK's image ray caster: RMSE " << e.RMSE);
+
+  // One directional light from +x, one-sided: the blob's +x half (its gradient, pointing
+  // to the centre, facing the light's way) lit, the -x half only ambient.
+  scene.Renderer->RemoveAllLights();
+  vtkNew<vtkLight> light;
+  light->SetLightTypeToSceneLight();
+  light->SetPosition(5.0, 0.0, 0.0);
+  light->SetFocalPoint(0.0, 0.0, 0.0);
+  scene.Renderer->AddLight(light);
+  scene.Renderer->TwoSidedLightingOff();
+  vtkSmartPointer<vtkImageData> side = scene.Render();
+  const double right = MeanRed(side, size, true), left = MeanRed(side, size, false);
+  std::cout << "shaded (light from +x, one-sided): mean red " << right << " on the +x half, " << left
+            << " on the -x half\n";
+  HV_CHECK(right > 1.5 * left + 5.0, "the lit half (" << right << ") is not brighter than the unlit (" << left << ")");
+  return EXIT_SUCCESS;
+}
+
 int BadSettings()
 {
   hvtest::MapperScene scene(64, 64);
@@ -281,5 +361,6 @@ int TestHexahedralRayCastMapperBlendModes(int argc, char* argv[])
   HV_RUN(BadSettings());
   HV_RUN(CompareWithVTK(96));
   HV_RUN(ThinIsosurface(96, output));
+  HV_RUN(Shading(96));
   return EXIT_SUCCESS;
 }
