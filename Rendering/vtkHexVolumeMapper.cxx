@@ -18,6 +18,7 @@
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
+#include "vtkVolumeMapper.h" // For the blend modes
 
 #include <algorithm>
 #include <cstring>
@@ -84,6 +85,27 @@ const MethodInfo* Info(int method)
 {
   return method >= 0 && method < kNumberOfMethods ? &kMethods[method] : nullptr;
 }
+
+// The blend modes HexVolume renders, in the order (and with the values) of
+// vtkVolumeMapper's enum.
+constexpr const char* kBlendModeNames[] = { "composite", "maximum", "minimum", "average", "additive",
+  "isosurface" };
+static_assert(sizeof(kBlendModeNames) / sizeof(kBlendModeNames[0]) == vtkVolumeMapper::ISOSURFACE_BLEND + 1,
+  "one name for each blend mode of vtkVolumeMapper's enum up to ISOSURFACE_BLEND");
+
+bool SupportsBlendMode(const MethodInfo& m, int mode)
+{
+  return m.Mapper == HEXAHEDRAL ? vtkHexahedralRayCastMapper::IsSupportedBlendMode(mode)
+                                : mode == vtkVolumeMapper::COMPOSITE_BLEND;
+}
+
+// "blend mode 'maximum' (1)", or "blend mode 6" for a value that is no mode named here.
+std::string BlendModeText(int mode)
+{
+  const char* name = vtkHexVolumeMapper::GetBlendModeName(mode);
+  return name ? "blend mode '" + std::string(name) + "' (" + std::to_string(mode) + ")"
+              : "blend mode " + std::to_string(mode);
+}
 }
 
 class vtkHexVolumeMapper::Internals
@@ -102,6 +124,11 @@ public:
   std::string FilterError;
   std::string FilterWarning;
   int WarnedFallback = -1; // the method whose fallback was last reported
+  // The method and blend mode whose refusal was last reported (reported again only
+  // when either changes, or after a frame was drawn).
+  bool ReportedBlendMode = false;
+  int ReportedBlendMethod = -1;
+  int ReportedBlendValue = 0;
 
   vtkAbstractVolumeMapper* MapperOf(const MethodInfo& m)
   {
@@ -190,6 +217,30 @@ int vtkHexVolumeMapper::GetMethodFromName(const char* name)
     if (name && std::strcmp(name, m.Name) == 0)
     {
       return m.Method;
+    }
+  }
+  return -1;
+}
+
+bool vtkHexVolumeMapper::IsBlendModeSupported(int method, int blendMode)
+{
+  const MethodInfo* m = Info(method);
+  return m && SupportsBlendMode(*m, blendMode);
+}
+
+const char* vtkHexVolumeMapper::GetBlendModeName(int blendMode)
+{
+  constexpr int n = static_cast<int>(sizeof(kBlendModeNames) / sizeof(kBlendModeNames[0]));
+  return blendMode >= 0 && blendMode < n ? kBlendModeNames[blendMode] : nullptr;
+}
+
+int vtkHexVolumeMapper::GetBlendModeFromName(const char* name)
+{
+  for (int mode = 0; GetBlendModeName(mode); ++mode)
+  {
+    if (name && std::strcmp(name, GetBlendModeName(mode)) == 0)
+    {
+      return mode;
     }
   }
   return -1;
@@ -315,6 +366,32 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
 
+  // A blend mode the method does not render: nothing drawn, one error per change.
+  if (!SupportsBlendMode(*method, this->BlendMode))
+  {
+    if (!impl.ReportedBlendMode || impl.ReportedBlendMethod != method->Method ||
+      impl.ReportedBlendValue != this->BlendMode)
+    {
+      if (!vtkHexahedralRayCastMapper::IsSupportedBlendMode(this->BlendMode))
+      {
+        vtkErrorMacro(<< BlendModeText(this->BlendMode)
+                      << " is not a blend mode HexVolume renders (composite, maximum, minimum, average, "
+                         "additive, isosurface).");
+      }
+      else
+      {
+        vtkErrorMacro(<< BlendModeText(this->BlendMode) << " is not supported by method '" << method->Name
+                      << "'; use the hexahedral methods (quadrature, adaptive).");
+      }
+      impl.ReportedBlendMode = true;
+      impl.ReportedBlendMethod = method->Method;
+      impl.ReportedBlendValue = this->BlendMode;
+    }
+    this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+    return;
+  }
+  impl.ReportedBlendMode = false;
+
   vtkAbstractVolumeMapper* active = impl.MapperOf(*method);
   active->SetScalarMode(this->ScalarMode);
   if (this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME)
@@ -334,6 +411,8 @@ void vtkHexVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       m->SetIntegrationMethod(method->Setting);
       m->SetQuadratureOrder(this->QuadratureOrder);
       m->SetErrorTolerance(this->ErrorTolerance);
+      m->SetBlendMode(this->BlendMode);
+      m->SetAverageIPScalarRange(this->AverageIPScalarRange);
       m->SetEarlyRayTerminationOpacity(this->EarlyRayTerminationOpacity);
       m->SetImageSampleDistance(this->ImageSampleDistance);
       m->SetMinimumImageSampleDistance(this->MinimumImageSampleDistance);
@@ -422,6 +501,9 @@ void vtkHexVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Method: " << kMethods[this->Method].Name << "\n";
   os << indent << "QuadratureOrder: " << this->QuadratureOrder << "\n";
   os << indent << "ErrorTolerance: " << this->ErrorTolerance << "\n";
+  // BlendMode: the superclass's "Blend Mode".
+  os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << " " << this->AverageIPScalarRange[1]
+     << "\n";
   os << indent << "SampleDimensions: " << this->SampleDimensions[0] << " " << this->SampleDimensions[1] << " "
      << this->SampleDimensions[2] << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";

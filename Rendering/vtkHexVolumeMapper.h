@@ -22,6 +22,10 @@
  * array as point data. When the window cannot run the chosen method
  * (IsRenderSupported), the first method of the table that it can run is used, with a
  * warning; when it can run none, nothing is drawn, with an error.
+ *
+ * Blend modes (SetBlendMode, AverageIPScalarRange; docs/blend-modes.md) are rendered
+ * by the hexahedral methods; the others render COMPOSITE_BLEND only and draw nothing,
+ * with an error, in any other mode.
  */
 #ifndef vtkHexVolumeMapper_h
 #define vtkHexVolumeMapper_h
@@ -93,6 +97,35 @@ public:
    */
   vtkSetClampMacro(ErrorTolerance, double, 0.0, 0.1);
   vtkGetMacro(ErrorTolerance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Blend mode: SetBlendMode (inherited) with the values of vtkVolumeMapper's enum
+   * (docs/blend-modes.md). The hexahedral methods render all of COMPOSITE_BLEND (0,
+   * default), MAXIMUM_INTENSITY_BLEND, MINIMUM_INTENSITY_BLEND, AVERAGE_INTENSITY_BLEND,
+   * ADDITIVE_BLEND and ISOSURFACE_BLEND (5; the values of the volume property's
+   * GetIsoSurfaceValues()); the tetrahedral and regular methods render COMPOSITE_BLEND
+   * only. A mode the method does not render (or no mode: SLICE_BLEND, unknown values)
+   * draws nothing, with one error per change of method or mode.
+   * IsBlendModeSupported(method, mode): whether `method` renders `mode`.
+   */
+  static bool IsBlendModeSupported(int method, int blendMode);
+  /// "composite", "maximum", "minimum", "average", "additive", "isosurface";
+  /// nullptr for a value that is none of them.
+  static const char* GetBlendModeName(int blendMode);
+  /// The mode of a name above; -1 if there is none.
+  static int GetBlendModeFromName(const char* name);
+  ///@}
+
+  ///@{
+  /**
+   * AVERAGE_INTENSITY_BLEND averages over the parts of the ray where the scalar is in
+   * this closed range (default: all); forwarded to the hexahedral methods
+   * (vtkHexahedralRayCastMapper::SetAverageIPScalarRange).
+   */
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVectorMacro(AverageIPScalarRange, double, 2);
   ///@}
 
   ///@{
@@ -188,6 +221,7 @@ protected:
   int Method = QUADRATURE;
   int QuadratureOrder = 4;
   double ErrorTolerance = 0.0;
+  double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
   int SampleDimensions[3] = { 128, 128, 128 };
   double SampleDistance = 0.0;
   double EarlyRayTerminationOpacity = 0.999;

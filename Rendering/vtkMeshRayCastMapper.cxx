@@ -55,6 +55,9 @@ public:
   // frame (its passes' time times its distance squared: the resolve, which dominates,
   // scales with the number of rays); 0 until one is measured.
   double FullResolutionCost = 0.0;
+  // The blend mode last refused with an error (not again until it changes).
+  bool BlendModeRefused = false;
+  int RefusedBlendMode = 0;
 
   // Everything goes up again (a new context, or the old one released).
   void Invalidate()
@@ -346,10 +349,29 @@ int vtkMeshRayCastMapper::ChooseImageSampleDistance(vtkVolume* vol) const
   return static_cast<int>(std::min<double>(std::max<double>(s, lo), hi));
 }
 
+bool vtkMeshRayCastMapper::RendersBlendMode(int, std::string&) const
+{
+  return true;
+}
+
 void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double start = vtkTimerLog::GetUniversalTime();
   Internals& b = *this->Base;
+  std::string why;
+  if (!this->RendersBlendMode(this->BlendMode, why))
+  {
+    if (!b.BlendModeRefused || b.RefusedBlendMode != this->BlendMode)
+    {
+      vtkErrorMacro(<< why);
+      b.BlendModeRefused = true;
+      b.RefusedBlendMode = this->BlendMode;
+    }
+    b.GL.ClearCounters(); // nothing drawn, and the counters say so
+    this->ReportCounters(start);
+    return;
+  }
+  b.BlendModeRefused = false;
   if (!this->PrepareFrame(ren, vol))
   {
     return;

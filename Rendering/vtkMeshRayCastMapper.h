@@ -266,6 +266,13 @@ protected:
   virtual const double* GetMeshCenter() const = 0;
   ///@}
 
+  /**
+   * Whether the subclass's shaders render blend mode `mode` (BlendMode, vtkVolumeMapper's
+   * values); default: every mode (the subclass judges). For a mode it does not, Render()
+   * draws nothing, with one error (the subclass's `why` text) per change of mode.
+   */
+  virtual bool RendersBlendMode(int mode, std::string& why) const;
+
   /// The shader sources, expanded (vtkHexVolumeRayCastPasses::ExpandShader) once by
   /// the subclass's constructor; an empty boundary fragment shader: no boundary pass; a
   /// resolve compute shader: the resumable resolve (vtkHexVolumeRayCastPasses::Render).

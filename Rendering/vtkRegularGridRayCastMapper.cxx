@@ -1,6 +1,7 @@
 #include "vtkRegularGridRayCastMapper.h"
 
 #include "vtkDataArray.h"
+#include "vtkHexVolumeMapper.h" // For the blend modes' names
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralRayCastResolveVS.h"
 #include "vtkImageData.h"
@@ -105,6 +106,9 @@ public:
   double TableLength = -1.0;
   bool ScalarsValid = false;
   std::string SupportMessage;
+  // The blend mode last refused with an error (not again until it changes).
+  bool BlendModeRefused = false;
+  int RefusedBlendMode = 0;
 
   void Invalidate()
   {
@@ -193,6 +197,24 @@ void vtkRegularGridRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double start = vtkTimerLog::GetUniversalTime();
   Internals& impl = *this->Impl;
+  // Composite only: the ray march has no other blend mode (the hexahedral mapper has them).
+  if (this->BlendMode != COMPOSITE_BLEND)
+  {
+    if (!impl.BlendModeRefused || impl.RefusedBlendMode != this->BlendMode)
+    {
+      const char* name = vtkHexVolumeMapper::GetBlendModeName(this->BlendMode);
+      vtkErrorMacro("Blend mode " << (name ? "'" + std::string(name) + "' (" : std::string()) << this->BlendMode
+                                  << (name ? ")" : "")
+                                  << " is not supported by vtkRegularGridRayCastMapper, which renders composite "
+                                     "only; use vtkHexahedralRayCastMapper (vtkHexVolumeMapper's hexahedral "
+                                     "methods).");
+      impl.BlendModeRefused = true;
+      impl.RefusedBlendMode = this->BlendMode;
+    }
+    this->LastRenderTime = vtkTimerLog::GetUniversalTime() - start;
+    return;
+  }
+  impl.BlendModeRefused = false;
   std::string error;
   if (!impl.Passes.SetContext(ren, error))
   {

@@ -28,6 +28,10 @@
  * points a side than this OpenGL's largest 3D texture is refused with an error. It
  * shares the passes, the transfer-function table and the psi table with the mesh
  * mappers (vtkMeshRayCastMapper) by composition: its input is image data.
+ *
+ * Composite blending only: for any other BlendMode (vtkVolumeMapper's) nothing is
+ * drawn, with one error per change of mode (docs/blend-modes.md: the other modes are
+ * vtkHexahedralRayCastMapper's).
  */
 #ifndef vtkRegularGridRayCastMapper_h
 #define vtkRegularGridRayCastMapper_h

@@ -17,6 +17,9 @@
  *
  * The input is a vtkUnstructuredGrid of tetrahedra (vtkTetrahedralMesh); other cells
  * are skipped with a warning, tetrahedra of zero volume too. See docs/tetrahedral-path.md.
+ *
+ * Composite blending only: for any other BlendMode nothing is drawn, with one error per
+ * change of mode (docs/blend-modes.md: the other modes are vtkHexahedralRayCastMapper's).
  */
 #ifndef vtkTetrahedralRayCastMapper_h
 #define vtkTetrahedralRayCastMapper_h
@@ -54,6 +57,8 @@ protected:
   unsigned int GetBoundaryMode() const override;
   long long GetNumberOfBoundaryVertices() const override;
   const double* GetMeshCenter() const override;
+  /// COMPOSITE_BLEND only (the other blend modes are the hexahedral mapper's).
+  bool RendersBlendMode(int mode, std::string& why) const override;
 
   class Internals;
   std::unique_ptr<Internals> Impl;

@@ -3,8 +3,10 @@
 // do: the hexahedral ones are near exact, the comparison paths are not); switching
 // methods and back re-uploads nothing; cell data reaches every method (the regular
 // ones through the resampling), each image against the reference renderer of the cell
-// scalars within the method's RMSE and maximum bounds; the regular methods reject an unnamed array with an
-// error, not a crash.
+// scalars within the method's RMSE and maximum bounds; blend modes reach the hexahedral
+// methods, and the others (and the tetrahedral and regular mappers on their own) draw
+// nothing in a mode but composite, with one error per change; the regular methods
+// reject an unnamed array with an error, not a crash.
 #include "HexVolumeMapperTestUtilities.h"
 
 #include "vtkCellData.h"
@@ -12,7 +14,9 @@
 #include "vtkDoubleArray.h"
 #include "vtkHexVolumeMapper.h"
 #include "vtkPointData.h"
+#include "vtkRegularGridRayCastMapper.h"
 #include "vtkTetrahedralRayCastMapper.h"
+#include "vtkVolumeMapper.h"
 
 #include <cstdlib>
 
@@ -112,6 +116,107 @@ int TestHexVolumeMapper(int, char*[])
     HV_CHECK(mapper->GetLastNumberOfLostRays() == 0, name << ": lost rays");
   }
   HV_CHECK(errors->Count == 0, errors->Count << " errors so far");
+
+  // Blend modes: forwarded to the hexahedral methods; the other methods (and their
+  // mappers used directly) draw nothing in a mode other than composite, with one error
+  // per change of method or mode, not one per frame.
+  HV_CHECK(vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::QUADRATURE, vtkVolumeMapper::ISOSURFACE_BLEND) &&
+      vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::ADAPTIVE_LINEAR, vtkVolumeMapper::ADDITIVE_BLEND) &&
+      vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::REGULAR_POST, vtkVolumeMapper::COMPOSITE_BLEND) &&
+      !vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::TETRAHEDRA_5, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND) &&
+      !vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::REGULAR_PREINTEGRATED, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND) &&
+      !vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::QUADRATURE, vtkVolumeMapper::SLICE_BLEND),
+    "IsBlendModeSupported");
+  for (int mode = vtkVolumeMapper::COMPOSITE_BLEND; mode <= vtkVolumeMapper::ISOSURFACE_BLEND; ++mode)
+  {
+    HV_CHECK(vtkHexVolumeMapper::GetBlendModeFromName(vtkHexVolumeMapper::GetBlendModeName(mode)) == mode,
+      "blend mode names do not round-trip");
+  }
+  HV_CHECK(!vtkHexVolumeMapper::GetBlendModeName(vtkVolumeMapper::SLICE_BLEND) &&
+      vtkHexVolumeMapper::GetBlendModeFromName("slice") == -1,
+    "slice is no blend mode of HexVolume");
+  const struct
+  {
+    int Method, Mode, NewErrors;
+    bool Drawn;
+  } blends[] = { { vtkHexVolumeMapper::TETRAHEDRA_5, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, 1, false },
+    { vtkHexVolumeMapper::TETRAHEDRA_5, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, 0, false }, // the same again
+    { vtkHexVolumeMapper::TETRAHEDRA_5, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, 1, false },
+    { vtkHexVolumeMapper::REGULAR_POST, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, 1, false },
+    { vtkHexVolumeMapper::QUADRATURE, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, 0, true },
+    { vtkHexVolumeMapper::QUADRATURE, vtkVolumeMapper::SLICE_BLEND, 1, false },
+    { vtkHexVolumeMapper::QUADRATURE, vtkVolumeMapper::SLICE_BLEND, 0, false },
+    { vtkHexVolumeMapper::ADAPTIVE_LINEAR, vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, 0, true },
+    { vtkHexVolumeMapper::TETRAHEDRA_6, vtkVolumeMapper::COMPOSITE_BLEND, 0, true },
+    { vtkHexVolumeMapper::TETRAHEDRA_6, vtkVolumeMapper::ADDITIVE_BLEND, 1, false } };
+  mapper->SetAverageIPScalarRange(0.25, 0.75);
+  for (const auto& b : blends)
+  {
+    mapper->SetMethod(b.Method);
+    mapper->SetBlendMode(b.Mode);
+    const int before = errors->Count;
+    vtkSmartPointer<vtkImageData> image = scene.Render();
+    const std::string name = std::string(vtkHexVolumeMapper::GetMethodName(b.Method)) + ", blend mode " +
+      std::to_string(b.Mode);
+    std::cout << name << ": " << errors->Count - before << " errors, drawn with " << mapper->GetLastRenderedMethod()
+              << "\n";
+    HV_CHECK(errors->Count - before == b.NewErrors, name << ": " << errors->Count - before << " errors, not "
+                                                         << b.NewErrors);
+    HV_CHECK((mapper->GetLastRenderedMethod() == b.Method) == b.Drawn, name << ": LastRenderedMethod "
+                                                                           << mapper->GetLastRenderedMethod());
+    if (!b.Drawn)
+    {
+      HV_CHECK(hvtest::LitPixels(image) == 0, name << ": " << hvtest::LitPixels(image) << " pixels drawn");
+    }
+    else if (b.Method == vtkHexVolumeMapper::QUADRATURE || b.Method == vtkHexVolumeMapper::ADAPTIVE_LINEAR)
+    {
+      HV_CHECK(hexahedral->GetBlendMode() == b.Mode, name << ": the hexahedral mapper has blend mode "
+                                                          << hexahedral->GetBlendMode());
+      HV_CHECK(hexahedral->GetAverageIPScalarRange()[0] == 0.25 && hexahedral->GetAverageIPScalarRange()[1] == 0.75,
+        name << ": AverageIPScalarRange not forwarded");
+    }
+  }
+  mapper->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+
+  // The tetrahedral and regular mappers on their own: composite only, one error per change.
+  {
+    vtkTetrahedralRayCastMapper* tetrahedral = mapper->GetTetrahedralMapper();
+    vtkRegularGridRayCastMapper* regular = mapper->GetRegularGridMapper();
+    vtkNew<ErrorCounter> own;
+    tetrahedral->AddObserver(vtkCommand::ErrorEvent, own);
+    regular->AddObserver(vtkCommand::ErrorEvent, own);
+    vtkAbstractVolumeMapper* direct[] = { tetrahedral, regular };
+    for (vtkAbstractVolumeMapper* m : direct)
+    {
+      auto setBlend = [m](int mode) {
+        if (auto* u = vtkUnstructuredGridVolumeMapper::SafeDownCast(m))
+        {
+          u->SetBlendMode(mode);
+        }
+        else
+        {
+          vtkVolumeMapper::SafeDownCast(m)->SetBlendMode(mode);
+        }
+      };
+      scene.Volume->SetMapper(m);
+      const int counts[] = { 1, 0, 1, 0 };
+      const int modes[] = { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND,
+        vtkVolumeMapper::ISOSURFACE_BLEND, vtkVolumeMapper::COMPOSITE_BLEND };
+      for (int k = 0; k < 4; ++k)
+      {
+        setBlend(modes[k]);
+        const int before = own->Count;
+        vtkSmartPointer<vtkImageData> image = scene.Render();
+        HV_CHECK(own->Count - before == counts[k], m->GetClassName() << ", blend mode " << modes[k] << ": "
+                                                                     << own->Count - before << " errors, not "
+                                                                     << counts[k]);
+        HV_CHECK((hvtest::LitPixels(image) > 0) == (modes[k] == vtkVolumeMapper::COMPOSITE_BLEND),
+          m->GetClassName() << ", blend mode " << modes[k] << ": " << hvtest::LitPixels(image) << " pixels drawn");
+      }
+    }
+    scene.Volume->SetMapper(mapper);
+  }
+  errors->Count = 0;
 
   // An unnamed array: the regular methods cannot find it on the resampled grid.
   vtkNew<vtkDoubleArray> unnamed;
