@@ -57,6 +57,24 @@ bool hexvolume::IsMeshMethod(const std::string& name)
   }
 }
 
+bool hexvolume::SupportsBlendMode(const std::string& method, const std::string& blendMode)
+{
+  const int mode = vtkHexVolumeMapper::GetBlendModeFromName(blendMode.c_str());
+  if (mode == 0) // composite
+  {
+    return true;
+  }
+  if (mode < 0 || IsReferenceMethod(method)) // the reference renders composite only (so far)
+  {
+    return false;
+  }
+  if (IsVtkMethod(method))
+  {
+    return method == "vtk-gpu-resampled";
+  }
+  return vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::GetMethodFromName(method.c_str()), mode);
+}
+
 const char* hexvolume::MethodDescription(const std::string& name)
 {
   if (IsReferenceMethod(name))

@@ -22,6 +22,11 @@ bool IsReferenceMethod(const std::string& name);
 /// the hexahedral and tetrahedral methods), which --profile can profile.
 bool IsMeshMethod(const std::string& name);
 
+/// Whether the method renders the blend mode (a vtkHexVolumeMapper::GetBlendModeName()):
+/// composite, every method; the others, the hexahedral methods and vtk-gpu-resampled
+/// (vtkGPUVolumeRayCastMapper's own blend modes).
+bool SupportsBlendMode(const std::string& method, const std::string& blendMode);
+
 /// The method's line in --help.
 const char* MethodDescription(const std::string& name);
 }

@@ -3,6 +3,8 @@
 #include "Messages.h"
 #include "Methods.h"
 
+#include "vtkHexVolumeMapper.h"
+
 #include "vtksys/CommandLineArguments.hxx"
 
 #include <algorithm>
@@ -106,6 +108,34 @@ void ParseBackground(const std::string& option, const std::string& v, double bac
   }
 }
 
+/// A comma-separated list of numbers (at least one).
+std::vector<double> ParseNumberList(const std::string& option, const std::string& v)
+{
+  std::vector<double> values;
+  std::stringstream ss(v);
+  std::string part;
+  while (std::getline(ss, part, ','))
+  {
+    values.push_back(hexvolume::ParseNumber(option, part));
+  }
+  if (values.empty() || (!v.empty() && v.back() == ','))
+  {
+    throw InputError(option + " needs numbers separated by commas, got '" + v + "'");
+  }
+  return values;
+}
+
+std::string BlendModeHelp()
+{
+  std::string help = "blend mode (docs/blend-modes.md; default composite):";
+  std::string names;
+  for (int mode = 0; vtkHexVolumeMapper::GetBlendModeName(mode); ++mode)
+  {
+    names += std::string(names.empty() ? "" : "|") + vtkHexVolumeMapper::GetBlendModeName(mode);
+  }
+  return help + "\n" + names + "\n(other than composite: quadrature, adaptive, vtk-gpu-resampled)";
+}
+
 /// A number that must be positive, for the options whose 0 would mean "the default".
 double ParsePositive(const std::string& option, const std::string& v)
 {
@@ -158,6 +188,30 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
         {
           throw InputError("--error-tolerance must be in 0..0.1");
         }
+      } },
+    { "--blend-mode", nullptr, "MODE", BlendModeHelp(),
+      [&o](Value, Value v) {
+        if (vtkHexVolumeMapper::GetBlendModeFromName(v.c_str()) < 0)
+        {
+          throw InputError("unknown blend mode '" + v +
+            "' (composite, maximum, minimum, average, additive or isosurface)");
+        }
+        o.BlendMode = v;
+      } },
+    { "--iso-values", nullptr, "V1,V2,...",
+      "the iso-values of --blend-mode isosurface (scalar values; required there)",
+      [&o](Value a, Value v) { o.IsoValues = ParseNumberList(a, v); } },
+    { "--average-range", nullptr, "LO,HI",
+      "of --blend-mode average: average only where the scalar is in [LO, HI]\n(default: all)",
+      [&o](Value a, Value v) {
+        const std::vector<double> range = ParseNumberList(a, v);
+        if (range.size() != 2 || !(range[0] <= range[1]))
+        {
+          throw InputError("--average-range needs LO,HI with LO <= HI, got '" + v + "'");
+        }
+        o.HasAverageRange = true;
+        o.AverageRange[0] = range[0];
+        o.AverageRange[1] = range[1];
       } },
     { "--image-sample-distance", nullptr, "S",
       "cast rays every S pixels, 1..32, and interpolate (mesh methods);\n"
@@ -283,6 +337,28 @@ int Dispatch(const char* option, const char* value, void* data)
   return *binding->State->Requested == Action::Render ? 1 : 0;
 }
 
+/// The blend-mode options agree with each other and with the method.
+void CheckBlendMode(const Options& o)
+{
+  if (o.BlendMode == "isosurface" && o.IsoValues.empty())
+  {
+    throw InputError("--blend-mode isosurface needs --iso-values V1,V2,...");
+  }
+  if (o.BlendMode != "isosurface" && !o.IsoValues.empty())
+  {
+    throw InputError("--iso-values needs --blend-mode isosurface (the blend mode is " + o.BlendMode + ")");
+  }
+  if (o.BlendMode != "average" && o.HasAverageRange)
+  {
+    throw InputError("--average-range needs --blend-mode average (the blend mode is " + o.BlendMode + ")");
+  }
+  if (!hexvolume::SupportsBlendMode(o.Method, o.BlendMode))
+  {
+    throw InputError("blend mode " + o.BlendMode + " is not supported by method " + o.Method +
+      "; use the hexahedral methods (quadrature, adaptive)");
+  }
+}
+
 /// An argument that is no option: the input file, given once.
 void TakeOperand(const std::string& a, Options& o)
 {
@@ -360,6 +436,10 @@ hexvolume::Action hexvolume::ParseOptions(int argc, char* argv[], Options& optio
   if (action == Action::Render && options.Profile && !IsMeshMethod(options.Method))
   {
     throw InputError("--profile needs a mesh method (quadrature, adaptive, tet5, tet6), not '" + options.Method + "'");
+  }
+  if (action == Action::Render)
+  {
+    CheckBlendMode(options);
   }
   return action;
 }

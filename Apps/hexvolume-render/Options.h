@@ -5,6 +5,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace hexvolume
 {
@@ -16,6 +17,10 @@ struct Options
   std::string Method = "quadrature";
   int Order = 4;
   double ErrorTolerance = 0.0;
+  std::string BlendMode = "composite"; // a vtkHexVolumeMapper::GetBlendModeName()
+  std::vector<double> IsoValues;       // --iso-values (isosurface)
+  bool HasAverageRange = false;        // --average-range given (average); else all scalars
+  double AverageRange[2] = { 0.0, 0.0 };
   int Resample[3] = { 128, 128, 128 };
   double Step = 0.0; // 0: the regular methods' default
   int Width = 256;

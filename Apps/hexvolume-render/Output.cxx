@@ -99,7 +99,20 @@ void hexvolume::PrintReport(
        << ", \"frames\": " << result.Frames << ", \"camera_path\": " << (o.CameraPath ? "true" : "false")
        << ", \"lost_rays\": " << result.LostRays << ", \"bytes_per_cell\": " << result.BytesPerCell
        << ", \"image_sample_distance\": " << result.ImageSampleDistance << ", \"update_rate\": " << o.UpdateRate
-       << ", \"error_tolerance\": " << o.ErrorTolerance;
+       << ", \"error_tolerance\": " << o.ErrorTolerance << ", \"blend_mode\": " << JsonString(o.BlendMode);
+    if (!o.IsoValues.empty())
+    {
+      os << ", \"iso_values\": [";
+      for (size_t i = 0; i < o.IsoValues.size(); ++i)
+      {
+        os << (i ? ", " : "") << o.IsoValues[i];
+      }
+      os << "]";
+    }
+    if (o.HasAverageRange)
+    {
+      os << ", \"average_range\": [" << o.AverageRange[0] << ", " << o.AverageRange[1] << "]";
+    }
     if (result.Compared)
     {
       os << ", \"rmse\": " << result.RMSE << ", \"max_error\": " << result.MaximumError;

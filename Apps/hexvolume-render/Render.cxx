@@ -63,6 +63,11 @@ vtkSmartPointer<vtkHexVolumeMapper> MakeHexVolumeMapper(const Scene& scene, cons
   mapper->SetMethod(vtkHexVolumeMapper::GetMethodFromName(o.Method.c_str()));
   mapper->SetQuadratureOrder(o.Order);
   mapper->SetErrorTolerance(o.ErrorTolerance);
+  mapper->SetBlendMode(vtkHexVolumeMapper::GetBlendModeFromName(o.BlendMode.c_str()));
+  if (o.HasAverageRange)
+  {
+    mapper->SetAverageIPScalarRange(o.AverageRange[0], o.AverageRange[1]);
+  }
   mapper->SetSampleDimensions(o.Resample);
   mapper->SetSampleDistance(o.Step);
   mapper->SetAutoAdjustSampleDistances(o.ImageSampleDistance == 0);

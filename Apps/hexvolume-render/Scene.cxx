@@ -6,6 +6,7 @@
 
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkHexahedralMesh.h"
 #include "vtkHexahedralMeshReader.h"
@@ -340,6 +341,13 @@ void hexvolume::BuildScene(const Options& o, vtkHexVolumeRenderOutputWindow* mes
   scene.Property->SetScalarOpacityUnitDistance(
     o.UnitDistance > 0 ? o.UnitDistance : DefaultUnitDistance(scene.Grid, bounds));
   scene.Property->SetInterpolationTypeToLinear();
+  // --iso-values: the volume property's, where every mapper with ISOSURFACE_BLEND reads them.
+  vtkContourValues* iso = scene.Property->GetIsoSurfaceValues();
+  iso->SetNumberOfContours(static_cast<int>(o.IsoValues.size()));
+  for (size_t i = 0; i < o.IsoValues.size(); ++i)
+  {
+    iso->SetValue(static_cast<int>(i), o.IsoValues[i]);
+  }
   SetUpCamera(bounds, o, scene.Camera);
 }
 

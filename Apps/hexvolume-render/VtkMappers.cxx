@@ -6,6 +6,7 @@
 #include "vtkDataArray.h"
 #include "vtkDataSetTriangleFilter.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHexVolumeMapper.h"
 #include "vtkImageData.h"
 #include "vtkLinearizedTransferFunction.h"
 #include "vtkNew.h"
@@ -129,6 +130,19 @@ hexvolume::VtkMapper hexvolume::MakeVtkMapper(const std::string& name, const Sce
     mapper->SetUseJittering(0);
     mapper->SetSampleDistance(o.Step > 0.0 ? o.Step : 0.5 * std::min(spacing[0], std::min(spacing[1], spacing[2])));
     SelectScalars(mapper.Get(), scene, true);
+    const int blend = vtkHexVolumeMapper::GetBlendModeFromName(o.BlendMode.c_str());
+    if (blend != vtkVolumeMapper::COMPOSITE_BLEND)
+    {
+      // Its own blend modes read the opacity as an opacity, as docs/blend-modes.md
+      // does for every mode but composite: the scene's property, iso-values and all.
+      mapper->SetBlendMode(blend);
+      if (o.HasAverageRange)
+      {
+        mapper->SetAverageIPScalarRange(o.AverageRange[0], o.AverageRange[1]);
+      }
+      result.Mapper = mapper;
+      return result;
+    }
     double range[2];
     scene.Array->GetRange(range, -1);
     result.Property = vtkSmartPointer<vtkVolumeProperty>::New();

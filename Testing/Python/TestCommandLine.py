@@ -2,7 +2,9 @@
 non-empty PNG with each (VTK's own mappers included), --json is machine-readable and
 --compare-reference reports the error against the CPU reference, and bad input (missing or corrupt files,
 unknown arrays, bad options) exits with status 2 and exactly one line on stderr, which
-names the first bad argument."""
+names the first bad argument. Blend modes: a bad --blend-mode, isosurface without
+--iso-values and a method that renders composite only are such bad input; the blend
+mode (and its iso-values or average range) is in the JSON."""
 import json
 import os
 import subprocess
@@ -114,6 +116,17 @@ cases = [
     ("bad number", ["--zoom", "abc"]),
     ("unknown option", ["--frobnicate"]),
     ("missing transfer-function file", ["--tf", "/nonexistent/tf.txt"]),
+    ("unknown blend mode", ["--blend-mode", "brightest"]),
+    ("isosurface without iso-values", ["--blend-mode", "isosurface"]),
+    ("bad iso-values", ["--blend-mode", "isosurface", "--iso-values", "0.2,x"]),
+    ("iso-values without isosurface", ["--iso-values", "0.5"]),
+    ("bad average range", ["--blend-mode", "average", "--average-range", "1,0"]),
+    ("average range without average", ["--average-range", "0,1"]),
+    ("blend mode of a tetrahedral method", ["--method", "tet5", "--blend-mode", "maximum"]),
+    ("blend mode of a regular method", ["--method", "regular-post", "--blend-mode", "additive"]),
+    ("blend mode of the reference", ["--method", "reference", "--blend-mode", "minimum"]),
+    ("blend mode of VTK's projected tetrahedra", ["--method", "vtk-projected-tetrahedra",
+                                                  "--blend-mode", "isosurface", "--iso-values", "0.5"]),
 ]
 for folder in (bad, os.path.join(bad, "unrenderable")):
     for name in sorted(os.listdir(folder)):
@@ -128,6 +141,40 @@ for label, args in cases:
         fail("%s: exit status %d, expected 2" % (label, rc))
     if len(lines) != 1 or not lines[0].startswith("hexvolume-render: "):
         fail("%s: expected one line on stderr, got %r" % (label, lines))
+
+# The messages of the blend-mode refusals say what is wrong.
+for args, words in [(["--blend-mode", "brightest"], "unknown blend mode 'brightest'"),
+                    (["--blend-mode", "isosurface"], "--iso-values"),
+                    (["--method", "tet6", "--blend-mode", "maximum"],
+                     "blend mode maximum is not supported by method tet6; use the hexahedral methods")]:
+    rc, _, stderr = run(*args, "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
+    if rc != 2 or words not in stderr:
+        fail("%s: expected exit 2 and %r, got %d %r" % (args, words, rc, stderr))
+
+# Blend modes reach the JSON (the hexahedral shader's modes are tested by their own
+# tests, not pixels here): composite by default, iso-values and the average range as given.
+blend_runs = [
+    ([], {"blend_mode": "composite"}),
+    (["--blend-mode", "maximum"], {"blend_mode": "maximum"}),
+    (["--method", "adaptive", "--blend-mode", "isosurface", "--iso-values", "0.25,0.75"],
+     {"blend_mode": "isosurface", "iso_values": [0.25, 0.75]}),
+    (["--blend-mode", "average", "--average-range", "0.1,0.9"],
+     {"blend_mode": "average", "average_range": [0.1, 0.9]}),
+    (["--method", "vtk-gpu-resampled", "--resample", "32x32x32", "--blend-mode", "minimum"],
+     {"blend_mode": "minimum", "method": "vtk-gpu-resampled"}),
+]
+for args, expected in blend_runs:
+    rc, stdout, stderr = run(*args, "--size", "32x32", "--frames", "1", "--json",
+                             "--output", os.path.join(out, "cli-blend.png"))
+    if rc != 0:
+        fail("%s: exit %d: %s" % (args, rc, stderr))
+    info = json.loads(stdout)
+    print("%s: blend_mode %r" % (" ".join(args) or "(default)", info.get("blend_mode")))
+    for key, value in expected.items():
+        if info.get(key) != value:
+            fail("%s: JSON %s is %r, expected %r" % (args, key, info.get(key), value))
+    if "iso_values" not in expected and "iso_values" in info:
+        fail("%s: iso_values in the JSON without isosurface" % (args,))
 
 # --list-methods names what --help lists.
 rc, stdout, _ = run("--list-methods")
