@@ -4,6 +4,7 @@
 #include "vtkAppendFilter.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCompositeDataSet.h"
+#include "vtkContourValues.h"
 #include "vtkHexVolumeMapper.h"
 #include "vtkHexahedralRayCastMapper.h"
 #include "vtkInformation.h"
@@ -98,6 +99,36 @@ int vtkHexahedralVolumeRepresentation::GetHexVolumeLostRays()
 int vtkHexahedralVolumeRepresentation::GetHexVolumeImageSampleDistance()
 {
   return this->HexVolumeMapper->GetLastImageSampleDistance();
+}
+
+int vtkHexahedralVolumeRepresentation::GetHexVolumeBlendMode()
+{
+  return this->HexVolumeMapper->GetBlendMode();
+}
+
+int vtkHexahedralVolumeRepresentation::GetHexVolumeNumberOfIsosurfaces()
+{
+  return this->Property->GetIsoSurfaceValues()->GetNumberOfContours();
+}
+
+void vtkHexahedralVolumeRepresentation::SetBlendMode(int mode)
+{
+  this->HexVolumeMapper->SetBlendMode(mode);
+}
+
+void vtkHexahedralVolumeRepresentation::SetAverageIPScalarRange(double lo, double hi)
+{
+  this->HexVolumeMapper->SetAverageIPScalarRange(lo, hi);
+}
+
+void vtkHexahedralVolumeRepresentation::SetIsosurfaceValue(int i, double value)
+{
+  this->Property->GetIsoSurfaceValues()->SetValue(i, value);
+}
+
+void vtkHexahedralVolumeRepresentation::SetNumberOfIsosurfaces(int number)
+{
+  this->Property->GetIsoSurfaceValues()->SetNumberOfContours(number);
 }
 
 void vtkHexahedralVolumeRepresentation::SetAutoAdjustSampleDistances(int adjust)

@@ -10,7 +10,9 @@
  * usual colour map and opacity editors, ScalarOpacityUnitDistance and the colouring
  * array apply. Only the mapper differs: SetActiveVolumeMapper() keeps HexVolume's.
  *
- * The method and its settings are forwarded to vtkHexVolumeMapper; colouring by a
+ * The method and its settings (the blend mode among them; the iso-values go to the
+ * volume property, as ParaView's image volume representation puts them) are forwarded
+ * to vtkHexVolumeMapper; colouring by a
  * vector's component or magnitude (the colour map's vector mode) picks the mapper's
  * ScalarComponent.
  */
@@ -46,6 +48,16 @@ public:
   void SetEarlyRayTerminationOpacity(double opacity);
   void SetAutoAdjustSampleDistances(int adjust);
   void SetMaximumImageSampleDistance(int distance);
+  /// vtkVolumeMapper's blend mode values (ParaView's "Blend Mode").
+  void SetBlendMode(int mode);
+  void SetAverageIPScalarRange(double lo, double hi);
+  ///@}
+
+  ///@{
+  /// The volume property's iso-values (ParaView's "Isosurfaces"), as
+  /// vtkImageVolumeRepresentation sets them.
+  void SetIsosurfaceValue(int i, double value);
+  void SetNumberOfIsosurfaces(int number);
   ///@}
 
   /// The mapper (its counters say what was uploaded and when).
@@ -62,6 +74,9 @@ public:
   int GetHexVolumeLostRays();
   /// The ray spacing of the last frame (pixels): coarser in ParaView's interactive renders.
   int GetHexVolumeImageSampleDistance();
+  /// The mapper's blend mode, and the number of iso-values the volume property has.
+  int GetHexVolumeBlendMode();
+  int GetHexVolumeNumberOfIsosurfaces();
   ///@}
 
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,

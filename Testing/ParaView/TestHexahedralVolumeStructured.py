@@ -6,8 +6,9 @@ cast at a coarser pixel spacing and the still render after them at one ray per p
 with "Coarser While Interacting" off, interactive renders are full resolution too
 (the HexVolumeImageSampleDistance information property). "Error Tolerance" reaches the
 mapper: at 1/64 cells are marked curved (HexVolumeCurvedCells) and the image stays within
-the tolerance + 2/255 of tolerance 0's; back at 0 none are. No render raises an OpenGL
-error (GLErrors.py)."""
+the tolerance + 2/255 of tolerance 0's; back at 0 none are. "Blend Mode" (ParaView's
+entries and vtkVolumeMapper's values) and "Isosurfaces" reach the mapper and the volume
+property. No render raises an OpenGL error (GLErrors.py)."""
 import os
 import sys
 import tempfile
@@ -115,5 +116,44 @@ print("error tolerance 1/64: %d curved cells, image within %d/255 of tolerance 0
       % (marked, difference, unmarked))
 if not (marked > 0 and unmarked == 0 and difference <= 255.0 / 64.0 + 2.0):
     print("FAIL: the Error Tolerance property should mark curved cells, keep the image close, and unmark at 0")
+    sys.exit(1)
+
+
+# Blend Mode and Isosurfaces, as ParaView's image volume representation names them, reach
+# the mapper and the volume property (the HexVolumeBlendMode and
+# HexVolumeNumberOfIsosurfaces information properties; the modes' images are the
+# hexahedral mapper's tests).
+def blend_state():
+    display.SMProxy.UpdatePropertyInformation()
+    return (display.SMProxy.GetProperty("HexVolumeBlendMode").GetElement(0),
+            display.SMProxy.GetProperty("HexVolumeNumberOfIsosurfaces").GetElement(0))
+
+
+entries = display.GetProperty("BlendMode").Available
+if entries != ["Composite", "MaximumIntensity", "MinimumIntensity", "AverageIntensity", "Additive", "Isosurface"]:
+    print("FAIL: Blend Mode entries", entries)
+    sys.exit(1)
+states = [blend_state()]
+display.BlendMode = "MaximumIntensity"
+Render(view)  # noqa: F405
+states.append(blend_state())
+display.IsosurfaceValues = [0.5, 1.0, 1.5]
+display.BlendMode = "Isosurface"
+Render(view)  # noqa: F405
+states.append(blend_state())
+display.HexVolumeAverageIPScalarRange = [0.4, 1.2]
+display.BlendMode = "AverageIntensity"
+Render(view)  # noqa: F405
+states.append(blend_state())
+display.BlendMode = "Composite"
+Render(view)  # noqa: F405
+states.append(blend_state())
+GLErrors.check(view, "the blend-mode renders")
+print("blend modes (mode, iso-values) after Composite, MaximumIntensity, Isosurface, AverageIntensity, Composite:",
+      states)
+# Isosurfaces starts with one value (its domain's default, the middle of the range, as in
+# ParaView's own volume representation).
+if states != [(0, 1), (1, 1), (5, 3), (3, 3), (0, 3)]:
+    print("FAIL: the Blend Mode and Isosurfaces properties should reach the mapper and the volume property")
     sys.exit(1)
 print("OK")
