@@ -574,16 +574,20 @@ bool vtkHexahedralRayCastMapper::IsSupportedBlendMode(int mode)
   return mode >= vtkVolumeMapper::COMPOSITE_BLEND && mode <= vtkVolumeMapper::ISOSURFACE_BLEND;
 }
 
+bool vtkHexahedralRayCastMapper::RendersBlendMode(int mode, std::string& why) const
+{
+  if (IsSupportedBlendMode(mode))
+  {
+    return true;
+  }
+  why = "Blend mode " + std::to_string(mode) +
+    " is not supported (composite, maximum, minimum, average, additive or isosurface: 0 to 5); nothing is drawn.";
+  return false;
+}
+
 bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkVolumeProperty* property = vol->GetProperty();
-  if (!IsSupportedBlendMode(this->BlendMode))
-  {
-    vtkErrorMacro("Blend mode " << this->BlendMode
-                                << " is not supported (composite, maximum, minimum, average, additive or "
-                                   "isosurface: 0 to 5); nothing is drawn.");
-    return false;
-  }
   this->PrepareShading(ren, vol);
   std::vector<double>& values = this->Impl->IsoValues;
   values.clear();

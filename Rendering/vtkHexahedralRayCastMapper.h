@@ -129,6 +129,7 @@ protected:
   void UploadTables(vtkLinearizedTransferFunction* transferFunction) override;
   void AppendCurvedCells(vtkLinearizedTransferFunction* transferFunction, std::vector<uint32_t>& bits);
   std::string GetShaderDefinitions() override;
+  bool RendersBlendMode(int mode, std::string& why) const override;
   bool PrepareBlendMode(vtkRenderer* ren, vtkVolume* vol) override;
   void PrepareShading(vtkRenderer* ren, vtkVolume* vol);
   bool BlendModeNeedsOpacity() const override;

@@ -188,12 +188,6 @@ void vtkMeshRayCastMapper::ReleaseGraphicsResources(vtkWindow* window)
 // Context, input, and every upload the frame needs; false when nothing is drawn.
 bool vtkMeshRayCastMapper::PrepareBlendMode(vtkRenderer*, vtkVolume*)
 {
-  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
-  {
-    vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported by " << this->GetClassName()
-                                << " (composite only); nothing is drawn.");
-    return false;
-  }
   return true;
 }
 
@@ -365,9 +359,15 @@ int vtkMeshRayCastMapper::ChooseImageSampleDistance(vtkVolume* vol) const
   return static_cast<int>(std::min<double>(std::max<double>(s, lo), hi));
 }
 
-bool vtkMeshRayCastMapper::RendersBlendMode(int, std::string&) const
+bool vtkMeshRayCastMapper::RendersBlendMode(int mode, std::string& why) const
 {
-  return true;
+  if (mode == vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return true;
+  }
+  why = "Blend mode " + std::to_string(mode) + " is not supported by " + this->GetClassName() +
+    ", which renders composite only; nothing is drawn.";
+  return false;
 }
 
 void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)

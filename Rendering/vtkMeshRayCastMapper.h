@@ -260,10 +260,10 @@ protected:
   /// (GL_POINTS or GL_TRIANGLES, and how many vertices).
   virtual std::string GetShaderDefinitions() = 0;
   /**
-   * Whether the frame can be drawn with the current BlendMode and the volume's
-   * property (its iso-values for ISOSURFACE_BLEND, its shading and the renderer's
-   * lights); false after an error or warning saying why, and nothing is drawn. This
-   * class supports COMPOSITE_BLEND only, unshaded.
+   * Whether the frame can be drawn with the volume's property as the (rendered,
+   * RendersBlendMode) BlendMode needs it: its iso-values for ISOSURFACE_BLEND, its
+   * shading and the renderer's lights; false after a warning saying why, and nothing is
+   * drawn. Default: true (composite, unshaded).
    */
   virtual bool PrepareBlendMode(vtkRenderer* ren, vtkVolume* vol);
   /// Whether this blend mode draws nothing where the transfer function is transparent.
@@ -277,8 +277,8 @@ protected:
 
   /**
    * Whether the subclass's shaders render blend mode `mode` (BlendMode, vtkVolumeMapper's
-   * values); default: every mode (the subclass judges). For a mode it does not, Render()
-   * draws nothing, with one error (the subclass's `why` text) per change of mode.
+   * values); default: COMPOSITE_BLEND only. For a mode it does not, Render() draws
+   * nothing, with one error (the subclass's `why` text) per change of mode.
    */
   virtual bool RendersBlendMode(int mode, std::string& why) const;
 
