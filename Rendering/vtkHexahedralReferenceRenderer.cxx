@@ -2,6 +2,7 @@
 
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
+#include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkHexVolumeNumerics.h"
@@ -20,6 +21,7 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -301,6 +303,39 @@ struct Scene
   const CellBVH* BVH = nullptr;
   hvn::TransferFunctionView<double> TF;
   double Tolerance = 1e-6;
+  // Blend modes (docs/blend-modes.md).
+  int BlendMode = vtkVolumeMapper::COMPOSITE_BLEND;
+  double UnitDistance = 1.0;      // u: alpha(s) = clamp(u tau(s), 0, 1)
+  double NormalizedOrigin = 0.0;  // n(s) = (s - r0) * NormalizedScale
+  double NormalizedScale = 0.0;   // 1 / (r1 - r0), 0 where r1 <= r0
+  double AverageRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
+  const double* IsoValues = nullptr; // sorted, distinct
+  int NumberOfIsoValues = 0;
+  // Scalars where the integrand of the average or additive mode has a kink (sorted):
+  // transfer-function nodes, u tau(s) = 1 (the clamp), the ends of AverageRange.
+  const double* KinkValues = nullptr;
+  int NumberOfKinkValues = 0;
+
+  /// The opacity of the non-composite modes, alpha(s) = clamp(u tau(s), 0, 1), and kappa(s).
+  double Alpha(double s, Vec3& kappa) const
+  {
+    double tau;
+    hvn::EvaluateTransferFunction(this->TF, s, kappa, tau);
+    return std::min(std::max(this->UnitDistance * tau, 0.0), 1.0);
+  }
+  double Alpha(double s) const
+  {
+    Vec3 kappa;
+    return this->Alpha(s, kappa);
+  }
+  double Normalized(double s) const { return (s - this->NormalizedOrigin) * this->NormalizedScale; }
+  bool InAverageRange(double s) const { return s >= this->AverageRange[0] && s <= this->AverageRange[1]; }
+  /// The iso-value interval of s: the number of iso-values <= s.
+  int IsoIndex(double s) const
+  {
+    return static_cast<int>(
+      std::upper_bound(this->IsoValues, this->IsoValues + this->NumberOfIsoValues, s) - this->IsoValues);
+  }
 };
 
 /// The exact isoparametric field along one cell interval, lambda in [0,1].
@@ -404,6 +439,20 @@ public:
     for (const CellInterval& in : this->Intervals)
     {
       inside += (in.T1 - in.T0) * rayLength;
+    }
+    switch (this->S.BlendMode)
+    {
+      case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
+        return this->TraceExtremum(o, d, 1.0);
+      case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
+        return this->TraceExtremum(o, d, -1.0);
+      case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
+      case vtkVolumeMapper::ADDITIVE_BLEND:
+        return this->TraceIntegral(o, d, rayLength, inside);
+      case vtkVolumeMapper::ISOSURFACE_BLEND:
+        return this->TraceIsosurfaces(o, d);
+      default:
+        break;
     }
     Result acc;
     for (const CellInterval& in : this->Intervals)
@@ -696,6 +745,351 @@ private:
     this->AdaptivePiece(field, m, b, L, budget, right, depth + 1, acc);
   }
 
+  //----------------------------------------------------------------------------
+  // Blend modes other than composite (docs/blend-modes.md). Same intervals, same
+  // exact field; only what is taken from it differs.
+  //----------------------------------------------------------------------------
+
+  /// A grey pixel (g, g, g, 1), premultiplied.
+  static Result Grey(double g)
+  {
+    Result r;
+    r.Color = Vec3(std::min(std::max(g, 0.0), 1.0));
+    r.Transmittance = 0.0;
+    return r;
+  }
+
+  /// A surface of colour kappa(s) and opacity alpha(s) (premultiplied: alpha kappa, alpha).
+  Result Surface(double s) const
+  {
+    Vec3 kappa;
+    const double alpha = this->S.Alpha(s, kappa);
+    Result r;
+    r.Color = alpha * kappa;
+    r.Transmittance = 1.0 - alpha;
+    return r;
+  }
+
+  // Maximum (sign 1) or minimum (sign -1) intensity: (alpha(m) kappa(m), alpha(m)).
+  Result TraceExtremum(const Vec3& o, const Vec3& d, double sign)
+  {
+    bool found = false;
+    double best = -std::numeric_limits<double>::infinity(); // of sign * s
+    for (const CellInterval& in : this->Intervals)
+    {
+      if (this->S.Mesh->GetCellScalars())
+      {
+        const double s = this->S.Mesh->GetScalars()[in.Cell];
+        if (std::isfinite(s))
+        {
+          found = true;
+          best = std::max(best, sign * s);
+        }
+        continue;
+      }
+      CellField field(this->S, in, o, d, this->Count);
+      if (!field.IsFinite())
+      {
+        continue;
+      }
+      this->MonotoneBreaks(field, in, sign > 0.0, sign < 0.0);
+      for (double g : this->BreakValues)
+      {
+        found = true;
+        best = std::max(best, sign * g);
+      }
+    }
+    return found ? this->Surface(sign * best) : Result();
+  }
+
+  /**
+   * The probes of an interval and, where asked, the refined local maxima and minima
+   * among them, in Breaks (sorted lambda in [0, 1]) and BreakValues: 9 uniform points
+   * plus the critical points of the linear-parametric cubic where both ends are face
+   * hits (as SplitPoints); every probe that is a local extremum of the probe values
+   * (strictly above, or below, a neighbour) is refined by golden section over its two
+   * neighbouring probes, to 1e-10 in lambda. With both refinements the field is taken
+   * as monotone between consecutive breaks.
+   */
+  void MonotoneBreaks(CellField& field, const CellInterval& in, bool maxima, bool minima)
+  {
+    std::vector<double>& probes = this->Probes;
+    probes.clear();
+    for (int i = 0; i <= kExtremumProbes; ++i)
+    {
+      probes.push_back(double(i) / kExtremumProbes);
+    }
+    if (in.HasP0 && in.HasP1)
+    {
+      double c[4], crit[2];
+      hvn::CubicAlongSegment(field.FieldCoefficients(), in.P0, in.P1 - in.P0, c);
+      const int nc = hvn::CubicCriticalPoints(c, crit);
+      for (int k = 0; k < nc; ++k)
+      {
+        if (crit[k] > 0.0 && crit[k] < 1.0)
+        {
+          probes.push_back(crit[k]);
+        }
+      }
+      std::sort(probes.begin(), probes.end());
+    }
+    const size_t n = probes.size();
+    this->ProbeValues.resize(n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      this->ProbeValues[i] = field.Scalar(probes[i]);
+    }
+    this->Extrema.clear();
+    for (size_t i = 0; i < n; ++i)
+    {
+      const double g = this->ProbeValues[i];
+      const double before = i > 0 ? this->ProbeValues[i - 1] : g;
+      const double after = i + 1 < n ? this->ProbeValues[i + 1] : g;
+      const double lo = probes[i > 0 ? i - 1 : 0], hi = probes[i + 1 < n ? i + 1 : n - 1];
+      if (maxima && g >= before && g >= after && (g > before || g > after))
+      {
+        this->Extrema.push_back(GoldenSection(field, lo, hi, 1.0));
+      }
+      if (minima && g <= before && g <= after && (g < before || g < after))
+      {
+        this->Extrema.push_back(GoldenSection(field, lo, hi, -1.0));
+      }
+    }
+    // Merge the refined extrema into the probes, in lambda order.
+    this->Breaks.resize(n);
+    this->BreakValues.resize(n);
+    std::copy(probes.begin(), probes.end(), this->Breaks.begin());
+    std::copy(this->ProbeValues.begin(), this->ProbeValues.end(), this->BreakValues.begin());
+    for (const std::pair<double, double>& e : this->Extrema)
+    {
+      const size_t at = static_cast<size_t>(
+        std::upper_bound(this->Breaks.begin(), this->Breaks.end(), e.first) - this->Breaks.begin());
+      this->Breaks.insert(this->Breaks.begin() + at, e.first);
+      this->BreakValues.insert(this->BreakValues.begin() + at, e.second);
+    }
+  }
+
+  /// The extremum (sign 1: maximum, -1: minimum) of the field over [a, b], golden
+  /// section to kExtremumTolerance in lambda: (lambda, value), the best point seen.
+  static std::pair<double, double> GoldenSection(CellField& field, double a, double b, double sign)
+  {
+    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - r * (b - a), x2 = a + r * (b - a);
+    double f1 = sign * field.Scalar(x1), f2 = sign * field.Scalar(x2);
+    while (b - a > kExtremumTolerance)
+    {
+      if (f1 < f2)
+      {
+        a = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = a + r * (b - a);
+        f2 = sign * field.Scalar(x2);
+      }
+      else
+      {
+        b = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = b - r * (b - a);
+        f1 = sign * field.Scalar(x1);
+      }
+    }
+    return f1 >= f2 ? std::make_pair(x1, sign * f1) : std::make_pair(x2, sign * f2);
+  }
+
+  // Average (g = A / W) and additive (g = integral of tau n) intensity.
+  Result TraceIntegral(const Vec3& o, const Vec3& d, double rayLength, double inside)
+  {
+    const bool average = this->S.BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND;
+    const Scene& sc = this->S;
+    auto integrand = [&sc, average](double s) {
+      if (average)
+      {
+        return sc.Alpha(s) * sc.Normalized(s);
+      }
+      Vec3 kappa;
+      double tau;
+      hvn::EvaluateTransferFunction(sc.TF, s, kappa, tau);
+      return tau * sc.Normalized(s);
+    };
+    double integral = 0.0, length = 0.0;
+    for (const CellInterval& in : this->Intervals)
+    {
+      const double L = (in.T1 - in.T0) * rayLength;
+      if (sc.Mesh->GetCellScalars())
+      {
+        const double s = sc.Mesh->GetScalars()[in.Cell];
+        if (std::isfinite(s) && (!average || sc.InAverageRange(s)))
+        {
+          integral += integrand(s) * L;
+          length += L;
+        }
+        continue;
+      }
+      CellField field(sc, in, o, d, this->Count);
+      if (!field.IsFinite())
+      {
+        continue;
+      }
+      // Pieces on which the integrand is smooth: split where the field crosses a kink
+      // value, the field taken as monotone between refined extrema.
+      this->MonotoneBreaks(field, in, true, true);
+      this->Splits = this->Breaks;
+      for (size_t i = 0; i + 1 < this->Breaks.size(); ++i)
+      {
+        this->AppendCrossings(field, this->Breaks[i], this->Breaks[i + 1], this->BreakValues[i],
+          this->BreakValues[i + 1], sc.KinkValues, sc.NumberOfKinkValues);
+      }
+      std::sort(this->Splits.begin(), this->Splits.end());
+      // Error allowed per unit lambda: the average's error is that of A over W (the
+      // parts in range, each allowed the tolerance per unit length); the additive
+      // integral's is absolute, each cell allowed its share of the ray's length.
+      const double budget = average ? sc.Tolerance : sc.Tolerance / std::max(inside, 1e-300);
+      for (size_t i = 0; i + 1 < this->Splits.size(); ++i)
+      {
+        const double a = this->Splits[i], b = this->Splits[i + 1];
+        if (!(b > a))
+        {
+          continue;
+        }
+        if (average && !sc.InAverageRange(field.Scalar(0.5 * (a + b))))
+        {
+          continue; // the whole piece is out of range (its ends are split values)
+        }
+        this->PanelsLeft = kMaxPanelsPerPiece;
+        integral +=
+          L * this->AdaptiveIntegral(field, a, b, budget, this->IntegralPanel(field, a, b, integrand), 0, integrand);
+        length += L * (b - a);
+      }
+    }
+    if (average)
+    {
+      return length > 0.0 ? Grey(integral / length) : Result();
+    }
+    return this->Intervals.empty() ? Result() : Grey(integral);
+  }
+
+  /// Where the field crosses each of the sorted values between two breaks (a, fa), (b, fb)
+  /// over which it is monotone: appended to Splits.
+  void AppendCrossings(
+    CellField& field, double a, double b, double fa, double fb, const double* values, int count)
+  {
+    const double lo = std::min(fa, fb), hi = std::max(fa, fb);
+    const double* first = std::upper_bound(values, values + count, lo);
+    for (const double* v = first; v < values + count && *v < hi; ++v)
+    {
+      if (v > first && *v == *(v - 1))
+      {
+        continue;
+      }
+      this->Splits.push_back(Crossing(field, a, b, fa - *v, fb - *v, *v));
+    }
+  }
+
+  /// One 8-point Gauss-Legendre panel of F(s(lambda)) over [a, b] (per unit L).
+  template <typename F>
+  double IntegralPanel(CellField& field, double a, double b, const F& integrand)
+  {
+    const SpectralRule& r = this->Rule;
+    double sum = 0.0;
+    for (int i = 0; i < kPanelOrder; ++i)
+    {
+      sum += r.W[i] * integrand(field.Scalar(a + (b - a) * r.X[i]));
+    }
+    return (b - a) * sum;
+  }
+
+  /// Halve until the two halves change the panel by less than budget * (b - a).
+  template <typename F>
+  double AdaptiveIntegral(
+    CellField& field, double a, double b, double budget, double whole, int depth, const F& integrand)
+  {
+    const double m = 0.5 * (a + b);
+    const double left = this->IntegralPanel(field, a, m, integrand);
+    const double right = this->IntegralPanel(field, m, b, integrand);
+    this->PanelsLeft -= 2;
+    if (std::abs(left + right - whole) <= budget * (b - a) || depth >= 40 || !(m > a && m < b) ||
+      this->PanelsLeft <= 0)
+    {
+      return left + right;
+    }
+    return this->AdaptiveIntegral(field, a, m, budget, left, depth + 1, integrand) +
+      this->AdaptiveIntegral(field, m, b, budget, right, depth + 1, integrand);
+  }
+
+  // Isosurfaces: every crossing of an iso-value, composited front to back.
+  Result TraceIsosurfaces(const Vec3& o, const Vec3& d)
+  {
+    Result acc;
+    int index = 0;        // the iso-value interval the ray is in
+    bool restart = true;  // entering the mesh: the index restarts, no crossing
+    double previousT1 = 0.0, previousLength = 0.0;
+    for (const CellInterval& in : this->Intervals)
+    {
+      if (acc.Transmittance < this->S.Tolerance * 1e-3)
+      {
+        break;
+      }
+      // A gap (a non-convex mesh left and entered again) beyond roundoff of the face hits.
+      const double gapTolerance = 1e-9 * std::max(in.T1 - in.T0, previousLength) +
+        8.0 * std::numeric_limits<double>::epsilon() * std::abs(in.T0);
+      if (in.T0 - previousT1 > gapTolerance)
+      {
+        restart = true;
+      }
+      previousT1 = in.T1;
+      previousLength = in.T1 - in.T0;
+      if (this->S.Mesh->GetCellScalars())
+      {
+        const double s = this->S.Mesh->GetScalars()[in.Cell];
+        if (!std::isfinite(s))
+        {
+          restart = true; // a transparent cell: the mesh is entered again behind it
+          continue;
+        }
+        this->CrossTo(this->S.IsoIndex(s), restart, index, acc);
+        continue;
+      }
+      CellField field(this->S, in, o, d, this->Count);
+      if (!field.IsFinite())
+      {
+        restart = true;
+        continue;
+      }
+      this->MonotoneBreaks(field, in, true, true);
+      this->CrossTo(this->S.IsoIndex(this->BreakValues[0]), restart, index, acc);
+      for (size_t i = 1; i < this->BreakValues.size(); ++i)
+      {
+        this->CrossTo(this->S.IsoIndex(this->BreakValues[i]), restart, index, acc);
+      }
+    }
+    return acc;
+  }
+
+  /// Move the iso-value index to `target`, compositing each value crossed in order
+  /// (none when restarting).
+  void CrossTo(int target, bool& restart, int& index, Result& acc) const
+  {
+    if (restart)
+    {
+      index = target;
+      restart = false;
+      return;
+    }
+    for (; index < target; ++index)
+    {
+      hvn::CompositeFrontToBack(acc, this->Surface(this->S.IsoValues[index]));
+    }
+    for (; index > target; --index)
+    {
+      hvn::CompositeFrontToBack(acc, this->Surface(this->S.IsoValues[index - 1]));
+    }
+  }
+
+  static constexpr int kExtremumProbes = 8;        // uniform probe intervals per cell interval
+  static constexpr double kExtremumTolerance = 1e-10; // golden section, in lambda
+
   // A piece whose error estimate cannot reach the tolerance (a discontinuity, a
   // degenerate cell) stops refining after this many panels instead of recursing on.
   static constexpr int kMaxPanelsPerPiece = 4096;
@@ -709,6 +1103,8 @@ private:
   std::vector<CellInterval> Intervals;
   std::vector<FaceHit> Hits;
   std::vector<double> Probes, ProbeValues, Splits;
+  std::vector<double> Breaks, BreakValues;
+  std::vector<std::pair<double, double>> Extrema;
 };
 } // namespace
 
@@ -753,6 +1149,8 @@ vtkMTimeType vtkHexahedralReferenceRenderer::GetMTime()
   if (this->VolumeProperty)
   {
     t = std::max(t, this->VolumeProperty->GetMTime());
+    // The iso-values of ISOSURFACE_BLEND (whether or not the property counts them).
+    t = std::max(t, this->VolumeProperty->GetIsoSurfaceValues()->GetMTime());
   }
   if (this->Camera)
   {
@@ -802,6 +1200,36 @@ int vtkHexahedralReferenceRenderer::RequestData(
   {
     vtkErrorMacro(<< (this->VolumeProperty ? "No camera set." : "No volume property set."));
     return 0;
+  }
+  if (this->BlendMode < vtkVolumeMapper::COMPOSITE_BLEND || this->BlendMode > vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    // The image stays all zero (it is a valid output: nothing is drawn).
+    vtkErrorMacro("Blend mode " << this->BlendMode
+                                << " is not supported (composite, maximum, minimum, average, additive "
+                                   "and isosurface are: 0 to 5); nothing is drawn.");
+    return 1;
+  }
+  // Iso-values sorted ascending, duplicates (and non-finite values) dropped.
+  std::vector<double> isoValues;
+  if (this->BlendMode == vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    vtkContourValues* values = this->VolumeProperty->GetIsoSurfaceValues();
+    for (int k = 0; k < values->GetNumberOfContours(); ++k)
+    {
+      const double v = values->GetValue(k);
+      if (std::isfinite(v))
+      {
+        isoValues.push_back(v);
+      }
+    }
+    std::sort(isoValues.begin(), isoValues.end());
+    isoValues.erase(std::unique(isoValues.begin(), isoValues.end()), isoValues.end());
+    if (isoValues.empty())
+    {
+      vtkWarningMacro("ISOSURFACE_BLEND with no iso-values (vtkVolumeProperty::GetIsoSurfaceValues()); "
+                      "nothing is drawn.");
+      return 1;
+    }
   }
   if (!grid || grid->GetNumberOfCells() == 0)
   {
@@ -855,6 +1283,43 @@ int vtkHexahedralReferenceRenderer::RequestData(
   scene.BVH = &cache.BVH;
   scene.TF = cache.TF->GetView();
   scene.Tolerance = this->ErrorTolerance;
+  scene.BlendMode = this->BlendMode;
+  scene.UnitDistance = cache.TF->GetUnitDistance();
+  // n(s): the range of the rendered component as vtkDataArray::GetRange computes it
+  // (a one-component array renders component 0; -1 on several components: the magnitude).
+  double range[2];
+  array->GetRange(range, array->GetNumberOfComponents() == 1 ? 0 : this->ScalarComponent);
+  scene.NormalizedOrigin = range[0];
+  scene.NormalizedScale = range[1] > range[0] ? 1.0 / (range[1] - range[0]) : 0.0;
+  scene.AverageRange[0] = this->AverageIPScalarRange[0];
+  scene.AverageRange[1] = this->AverageIPScalarRange[1];
+  scene.IsoValues = isoValues.data();
+  scene.NumberOfIsoValues = static_cast<int>(isoValues.size());
+  std::vector<double> kinks(scene.TF.Scalars, scene.TF.Scalars + scene.TF.NumberOfNodes);
+  if (this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND)
+  {
+    // alpha = clamp(u tau, 0, 1) turns where u tau crosses 1 between two nodes.
+    for (int k = 0; k + 1 < scene.TF.NumberOfNodes; ++k)
+    {
+      const double s0 = scene.TF.Scalars[k], s1 = scene.TF.Scalars[k + 1];
+      const double a0 = scene.UnitDistance * scene.TF.Extinctions[k] - 1.0;
+      const double a1 = scene.UnitDistance * scene.TF.Extinctions[k + 1] - 1.0;
+      if (s1 > s0 && ((a0 < 0.0 && a1 > 0.0) || (a0 > 0.0 && a1 < 0.0)))
+      {
+        kinks.push_back(s0 + (s1 - s0) * a0 / (a0 - a1));
+      }
+    }
+    for (double end : this->AverageIPScalarRange)
+    {
+      if (std::isfinite(end))
+      {
+        kinks.push_back(end);
+      }
+    }
+  }
+  std::sort(kinks.begin(), kinks.end());
+  scene.KinkValues = kinks.data();
+  scene.NumberOfKinkValues = static_cast<int>(kinks.size());
 
   // Rays through pixel centres, from the near (NDC z = -1) to the far plane (z = 1).
   vtkMatrix4x4* worldToNdc =
@@ -960,6 +1425,9 @@ void vtkHexahedralReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ErrorTolerance: " << this->ErrorTolerance << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << " "
+     << this->AverageIPScalarRange[1] << "\n";
   os << indent << "VolumeProperty: " << this->VolumeProperty << "\n";
   os << indent << "Camera: " << this->Camera << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";

@@ -22,6 +22,19 @@
  * (vtkLinearizedTransferFunction), with opacity read as extinction per
  * ScalarOpacityUnitDistance.
  *
+ * Blend modes (SetBlendMode, the values of vtkVolumeMapper's enum; docs/blend-modes.md):
+ * COMPOSITE_BLEND (0, default) is the integral above. MAXIMUM_INTENSITY_BLEND (1) and
+ * MINIMUM_INTENSITY_BLEND (2) take the extremum m of the exact field along the ray
+ * (probes, then golden-section refinement of every local extremum) and draw
+ * (alpha(m) kappa(m), alpha(m)), alpha(s) = clamp(u tau(s), 0, 1);
+ * AVERAGE_INTENSITY_BLEND (3) draws grey A / W, A the integral of alpha(s) n(s) and W the
+ * length where s is in AverageIPScalarRange; ADDITIVE_BLEND (4) draws grey integral of
+ * tau(s) n(s); ISOSURFACE_BLEND (5) composites every crossing of an iso-value of the
+ * volume property (GetIsoSurfaceValues()) front to back. n(s) normalizes s by the range of
+ * the input array's rendered component (vtkDataArray::GetRange). The integrals use the
+ * same adaptive panels as composite mode, split where alpha, tau or the range indicator
+ * has a kink. Any other mode is an error and gives an all-zero image.
+ *
  * Work is spread over threads with vtkSMPTools (the STDThread back-end, also when
  * VTK's default back-end is Sequential). The mesh and its search structure are kept
  * between updates while the input is unchanged, so a camera move re-traces rays only.
@@ -91,6 +104,24 @@ public:
   vtkGetMacro(ScalarComponent, int);
   ///@}
 
+  ///@{
+  /**
+   * Blend mode, vtkVolumeMapper's values: COMPOSITE_BLEND (0, default) to ISOSURFACE_BLEND
+   * (5). Any other value is reported as an error at update and draws nothing.
+   */
+  vtkSetMacro(BlendMode, int);
+  vtkGetMacro(BlendMode, int);
+  ///@}
+
+  ///@{
+  /**
+   * AVERAGE_INTENSITY_BLEND averages over the parts of the ray where the scalar is in
+   * this closed range (vtkVolumeMapper's meaning; default: all).
+   */
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVectorMacro(AverageIPScalarRange, double, 2);
+  ///@}
+
   /// Seconds the last update spent tracing rays.
   vtkGetMacro(LastRenderTime, double);
   /// Exact field evaluations (trilinear inversions) in the last update.
@@ -117,6 +148,8 @@ protected:
   double ErrorTolerance = 1e-6;
   int NumberOfThreads = 0;
   int ScalarComponent = -1;
+  int BlendMode = 0;
+  double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
   double LastRenderTime = 0.0;
   vtkIdType NumberOfFieldEvaluations = 0;
   vtkIdType NumberOfInversionFailures = 0;

@@ -42,6 +42,7 @@ set(hexvolume_cxx_tests
   TestMeshRayCastMapperSplitBuffers.cxx
   TestPartialPreIntegration.cxx
   TestPreIntegrationTable3D.cxx
+  TestReferenceBlendModes.cxx
   TestReferenceClosedForms.cxx
   TestReferenceImage.cxx
   TestReferenceInvariance.cxx
