@@ -903,15 +903,13 @@ private:
   {
     const bool average = this->S.BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND;
     const Scene& sc = this->S;
+    // The opacity value u tau(s) weighs the average, unclamped (as VTK's image ray
+    // caster reads its table in this mode); the additive integral is of tau(s) n(s).
     auto integrand = [&sc, average](double s) {
-      if (average)
-      {
-        return sc.Alpha(s) * sc.Normalized(s);
-      }
       Vec3 kappa;
       double tau;
       hvn::EvaluateTransferFunction(sc.TF, s, kappa, tau);
-      return tau * sc.Normalized(s);
+      return (average ? sc.UnitDistance * tau : tau) * sc.Normalized(s);
     };
     double integral = 0.0, length = 0.0;
     for (const CellInterval& in : this->Intervals)
@@ -1298,17 +1296,6 @@ int vtkHexahedralReferenceRenderer::RequestData(
   std::vector<double> kinks(scene.TF.Scalars, scene.TF.Scalars + scene.TF.NumberOfNodes);
   if (this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND)
   {
-    // alpha = clamp(u tau, 0, 1) turns where u tau crosses 1 between two nodes.
-    for (int k = 0; k + 1 < scene.TF.NumberOfNodes; ++k)
-    {
-      const double s0 = scene.TF.Scalars[k], s1 = scene.TF.Scalars[k + 1];
-      const double a0 = scene.UnitDistance * scene.TF.Extinctions[k] - 1.0;
-      const double a1 = scene.UnitDistance * scene.TF.Extinctions[k + 1] - 1.0;
-      if (s1 > s0 && ((a0 < 0.0 && a1 > 0.0) || (a0 > 0.0 && a1 < 0.0)))
-      {
-        kinks.push_back(s0 + (s1 - s0) * a0 / (a0 - a1));
-      }
-    }
     for (double end : this->AverageIPScalarRange)
     {
       if (std::isfinite(end))

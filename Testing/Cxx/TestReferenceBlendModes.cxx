@@ -326,7 +326,8 @@ struct Truth
           for (int q = 0; q < 8; ++q)
           {
             const double s = Eval(seg.S, pa + 0.5 * h * (gx[q] + 1.0));
-            integral += 0.5 * h * gw[q] * (average ? this->Alpha(s) : this->Tau(s)) * this->N(s);
+            // The average weighs by the opacity value unclamped (docs/blend-modes.md).
+            integral += 0.5 * h * gw[q] * (average ? this->UnitDistance * this->Tau(s) : this->Tau(s)) * this->N(s);
           }
         }
         length += b - a;
@@ -419,7 +420,8 @@ double MaxAbs(vtkImageData* image)
 int TestReferenceBlendModes(int, char*[])
 {
   // Transfer function: RGB colour (linear between nodes), an opacity above 1 on part of
-  // the range (so alpha = clamp(opacity) has kinks between nodes).
+  // the range (so alpha = clamp(opacity), the opacity of maxima, minima and surfaces,
+  // has kinks between nodes; the average weighs by the value unclamped).
   vtkNew<vtkColorTransferFunction> color;
   color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
   color->AddRGBPoint(0.4, 0.1, 0.9, 0.4);
