@@ -1243,6 +1243,35 @@ struct LightingModel
   Light<T> Lights[kMaxLights];
 };
 
+/// The model in another precision (the GPU's float from the CPU's double).
+template <typename T, typename U>
+inline LightingModel<T> CastLightingModel(const LightingModel<U>& m)
+{
+  LightingModel<T> out;
+  out.Ambient = T(m.Ambient);
+  out.Diffuse = T(m.Diffuse);
+  out.Specular = T(m.Specular);
+  out.SpecularPower = T(m.SpecularPower);
+  out.TwoSided = m.TwoSided;
+  out.Headlight = m.Headlight;
+  out.NumberOfLights = m.NumberOfLights;
+  for (int i = 0; i < m.NumberOfLights; ++i)
+  {
+    const Light<U>& l = m.Lights[i];
+    Light<T>& o = out.Lights[i];
+    o.Direction = Vec3<T>(l.Direction);
+    o.Position = Vec3<T>(l.Position);
+    o.Ambient = Vec3<T>(l.Ambient);
+    o.Diffuse = Vec3<T>(l.Diffuse);
+    o.Specular = Vec3<T>(l.Specular);
+    o.Attenuation = Vec3<T>(l.Attenuation);
+    o.ConeAngle = T(l.ConeAngle);
+    o.Exponent = T(l.Exponent);
+    o.Positional = l.Positional;
+  }
+  return out;
+}
+
 /**
  * The colour of a sample of emitted colour `kappa` lit as vtkGPUVolumeRayCastMapper
  * lights it (vtkVolumeShaderComposer's computeLighting): `normal` is the unit gradient

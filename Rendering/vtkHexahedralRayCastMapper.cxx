@@ -2,11 +2,10 @@
 
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
-#include "vtkLight.h"
-#include "vtkLightCollection.h"
 #include "vtkMatrix4x4.h"
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
+#include "vtkHexVolumeLighting.h"
 #include "vtkHexVolumeNumerics.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralMesh.h"
@@ -628,62 +627,18 @@ void vtkHexahedralRayCastMapper::PrepareShading(vtkRenderer* ren, vtkVolume* vol
 {
   Internals& impl = *this->Impl;
   vtkVolumeProperty* property = vol->GetProperty();
-  // The transfer function is the property's component 0 (vtkMeshRayCastMapper), its
-  // material too.
-  impl.Shade = property->GetShade(0) != 0 &&
-    (this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND || this->BlendMode == vtkVolumeMapper::ISOSURFACE_BLEND);
+  impl.Shade = vtkHexVolumeLighting::Shades(property, this->BlendMode);
   if (!impl.Shade)
   {
     return;
   }
-  hvn::LightingModel<float>& m = impl.Lighting;
-  m.Ambient = static_cast<float>(property->GetAmbient(0));
-  m.Diffuse = static_cast<float>(property->GetDiffuse(0));
-  m.Specular = static_cast<float>(property->GetSpecular(0));
-  m.SpecularPower = static_cast<float>(property->GetSpecularPower(0));
-  m.TwoSided = ren->GetTwoSidedLighting() != 0;
-  m.NumberOfLights = 0;
-  int on = 0;
-  bool headlight = false;
-  vtkLightCollection* lights = ren->GetLights();
-  vtkCollectionSimpleIterator it;
-  lights->InitTraversal(it);
-  for (vtkLight* light = lights->GetNextLight(it); light; light = lights->GetNextLight(it))
-  {
-    if (!light->GetSwitch())
-    {
-      continue;
-    }
-    ++on;
-    headlight = light->LightTypeIsHeadlight();
-    if (m.NumberOfLights == hvn::kMaxLights)
-    {
-      continue;
-    }
-    hvn::Light<float>& l = m.Lights[m.NumberOfLights++];
-    double position[3], focal[3];
-    light->GetTransformedPosition(position);
-    light->GetTransformedFocalPoint(focal);
-    const glm::dvec3 axis = glm::dvec3(focal[0], focal[1], focal[2]) - glm::dvec3(position[0], position[1], position[2]);
-    const double axisLength = glm::length(axis);
-    l.Direction = glm::vec3(axisLength > 0.0 ? axis / axisLength : glm::dvec3(0.0, 0.0, -1.0));
-    l.Position = glm::vec3(position[0], position[1], position[2]);
-    const double intensity = light->GetIntensity();
-    auto scaled = [intensity](const double* rgb) { return glm::vec3(glm::dvec3(rgb[0], rgb[1], rgb[2]) * intensity); };
-    l.Ambient = scaled(light->GetAmbientColor());
-    l.Diffuse = scaled(light->GetDiffuseColor());
-    l.Specular = scaled(light->GetSpecularColor());
-    const double* attenuation = light->GetAttenuationValues();
-    l.Attenuation = glm::vec3(attenuation[0], attenuation[1], attenuation[2]);
-    l.ConeAngle = static_cast<float>(light->GetConeAngle());
-    l.Exponent = static_cast<float>(light->GetExponent());
-    l.Positional = light->GetPositional() != 0;
-  }
+  hvn::LightingModel<double> model;
+  const int on = vtkHexVolumeLighting::MakeLightingModel(property, ren->GetLights(), ren->GetTwoSidedLighting() != 0, model);
   if (on > hvn::kMaxLights)
   {
     vtkWarningMacro("Shading uses the first " << hvn::kMaxLights << " of the renderer's " << on << " lights.");
   }
-  m.Headlight = on == 1 && headlight;
+  impl.Lighting = hvn::CastLightingModel<float>(model);
   // Normals to world: the inverse transpose of the volume's linear part; sample points
   // from the centred model coordinates the GPU works in.
   vtkMatrix4x4* matrix = vol->GetMatrix();

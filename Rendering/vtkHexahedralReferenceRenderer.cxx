@@ -5,7 +5,9 @@
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
+#include "vtkHexVolumeLighting.h"
 #include "vtkHexVolumeNumerics.h"
+#include "vtkLight.h"
 #include "vtkHexahedralMesh.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -311,6 +313,11 @@ struct Scene
   double AverageRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
   const double* IsoValues = nullptr; // sorted, distinct
   int NumberOfIsoValues = 0;
+  // Shading (the property's Shade, composite and isosurface blending): the material and
+  // lights, the ray's unit direction and the mesh centre (sample points to world).
+  bool Shade = false;
+  hvn::LightingModel<double> Lighting;
+  Vec3 Center = Vec3(0.0);
   // Scalars where the integrand of the average or additive mode has a kink (sorted):
   // transfer-function nodes, u tau(s) = 1 (the clamp), the ends of AverageRange.
   const double* KinkValues = nullptr;
@@ -380,15 +387,25 @@ public:
   bool IsFinite() const { return this->Finite; }
   const double* FieldCoefficients() const { return this->F; }
 
+  /// The world normal of the field where it was last evaluated (Scalar), shading's.
+  Vec3 Normal() const { return hvn::FieldNormal(this->F, this->X, this->LastEvaluated, hvn::Mat3<double>(1.0)); }
+  /// The point of the ray at lambda (centred coordinates).
+  Vec3 Point(double lambda) const
+  {
+    return this->Origin + (this->Interval.T0 + lambda * (this->Interval.T1 - this->Interval.T0)) * this->Direction;
+  }
+
   double Scalar(double lambda)
   {
     const CellInterval& in = this->Interval;
     if (lambda == 0.0 && in.HasP0)
     {
+      this->LastEvaluated = in.P0;
       return hvn::EvaluateTrilinear(this->F, in.P0);
     }
     if (lambda == 1.0 && in.HasP1)
     {
+      this->LastEvaluated = in.P1;
       return hvn::EvaluateTrilinear(this->F, in.P1);
     }
     const Vec3 x = this->Origin + (in.T0 + lambda * (in.T1 - in.T0)) * this->Direction;
@@ -402,6 +419,7 @@ public:
       p = guess;
     }
     this->Last = p;
+    this->LastEvaluated = p;
     return hvn::EvaluateTrilinear(this->F, p);
   }
 
@@ -412,6 +430,7 @@ private:
   Vec3 X[8];
   double F[8];
   Vec3 Last;
+  Vec3 LastEvaluated = Vec3(0.5);
   double ResidualTolerance = 0.0;
   bool Finite;
 };
@@ -435,6 +454,7 @@ public:
     std::sort(this->Intervals.begin(), this->Intervals.end());
     this->RemoveOverlaps();
     const double rayLength = glm::length(d);
+    this->RayDirection = d / rayLength;
     double inside = 0.0;
     for (const CellInterval& in : this->Intervals)
     {
@@ -702,7 +722,9 @@ private:
     Vec3 kappa[kPanelOrder];
     for (int i = 0; i < kPanelOrder; ++i)
     {
-      hvn::EvaluateTransferFunction(this->S.TF, field.Scalar(a + (b - a) * r.X[i]), kappa[i], tau[i]);
+      const double lambda = a + (b - a) * r.X[i];
+      hvn::EvaluateTransferFunction(this->S.TF, field.Scalar(lambda), kappa[i], tau[i]);
+      kappa[i] = this->Shaded(field, kappa[i], lambda);
     }
     const double scale = L * (b - a);
     Result result;
@@ -719,6 +741,18 @@ private:
     }
     result.Transmittance = std::exp(-scale * total);
     return result;
+  }
+
+  /// The colour a sample of emitted colour kappa shows where `field` was last
+  /// evaluated (at lambda): lit, with shading.
+  Vec3 Shaded(const CellField& field, const Vec3& kappa, double lambda) const
+  {
+    if (!this->S.Shade)
+    {
+      return kappa;
+    }
+    return hvn::ShadeColor(
+      this->S.Lighting, kappa, field.Normal(), this->RayDirection, field.Point(lambda) + this->S.Center);
   }
 
   // Accept the panel when halving it changes the result by less than its share of
@@ -767,6 +801,19 @@ private:
     Result r;
     r.Color = alpha * kappa;
     r.Transmittance = 1.0 - alpha;
+    return r;
+  }
+
+  /// An iso-surface of value v crossed at `position` (centred), its field's world
+  /// normal `normal` there: lit, with shading.
+  Result SurfaceAt(double v, const Vec3& normal, const Vec3& position) const
+  {
+    Result r = this->Surface(v);
+    if (this->S.Shade && r.Transmittance < 1.0)
+    {
+      const double alpha = 1.0 - r.Transmittance;
+      r.Color = alpha * hvn::ShadeColor(this->S.Lighting, r.Color / alpha, normal, this->RayDirection, position + this->S.Center);
+    }
     return r;
   }
 
@@ -1046,7 +1093,10 @@ private:
           restart = true; // a transparent cell: the mesh is entered again behind it
           continue;
         }
-        this->CrossTo(this->S.IsoIndex(s), restart, index, acc);
+        // Constant in the cell: no gradient, the surface at the cell's entry.
+        const Vec3 entry = o + in.T0 * d;
+        this->CrossTo(this->S.IsoIndex(s), restart, index, acc,
+          [&](double v) { return this->SurfaceAt(v, Vec3(0.0), entry); });
         continue;
       }
       CellField field(this->S, in, o, d, this->Count);
@@ -1056,18 +1106,32 @@ private:
         continue;
       }
       this->MonotoneBreaks(field, in, true, true);
-      this->CrossTo(this->S.IsoIndex(this->BreakValues[0]), restart, index, acc);
+      // Each surface where the field, monotone between two breaks, crosses its value.
+      auto crossedBetween = [&](size_t i) {
+        return [&, i](double v) {
+          const double a = this->Breaks[i > 0 ? i - 1 : 0], b = this->Breaks[i];
+          const double fa = this->BreakValues[i > 0 ? i - 1 : 0], fb = this->BreakValues[i];
+          const double lambda = b > a ? Crossing(field, a, b, fa - v, fb - v, v) : a;
+          if (this->S.Shade)
+          {
+            field.Scalar(lambda); // its point, for the normal
+          }
+          return this->SurfaceAt(v, field.Normal(), field.Point(lambda));
+        };
+      };
+      this->CrossTo(this->S.IsoIndex(this->BreakValues[0]), restart, index, acc, crossedBetween(0));
       for (size_t i = 1; i < this->BreakValues.size(); ++i)
       {
-        this->CrossTo(this->S.IsoIndex(this->BreakValues[i]), restart, index, acc);
+        this->CrossTo(this->S.IsoIndex(this->BreakValues[i]), restart, index, acc, crossedBetween(i));
       }
     }
     return acc;
   }
 
   /// Move the iso-value index to `target`, compositing each value crossed in order
-  /// (none when restarting).
-  void CrossTo(int target, bool& restart, int& index, Result& acc) const
+  /// (none when restarting), surfaceAt(v) the surface where it crosses v.
+  template <typename SurfaceAt>
+  void CrossTo(int target, bool& restart, int& index, Result& acc, const SurfaceAt& surfaceAt) const
   {
     if (restart)
     {
@@ -1077,11 +1141,11 @@ private:
     }
     for (; index < target; ++index)
     {
-      hvn::CompositeFrontToBack(acc, this->Surface(this->S.IsoValues[index]));
+      hvn::CompositeFrontToBack(acc, surfaceAt(this->S.IsoValues[index]));
     }
     for (; index > target; --index)
     {
-      hvn::CompositeFrontToBack(acc, this->Surface(this->S.IsoValues[index - 1]));
+      hvn::CompositeFrontToBack(acc, surfaceAt(this->S.IsoValues[index - 1]));
     }
   }
 
@@ -1096,6 +1160,7 @@ private:
   Counters& Count;
   const SpectralRule& Rule;
   int PanelsLeft = 0;
+  Vec3 RayDirection = Vec3(0.0, 0.0, -1.0); // unit, world
   double TMax = 1.0;
   std::vector<vtkIdType> Stack;
   std::vector<CellInterval> Intervals;
@@ -1158,7 +1223,31 @@ vtkMTimeType vtkHexahedralReferenceRenderer::GetMTime()
   {
     t = std::max(t, this->DepthImage->GetMTime());
   }
+  t = std::max(t, this->Lights->GetMTime());
+  vtkCollectionSimpleIterator it;
+  this->Lights->InitTraversal(it);
+  for (vtkLight* light = this->Lights->GetNextLight(it); light; light = this->Lights->GetNextLight(it))
+  {
+    t = std::max(t, light->GetMTime());
+  }
   return t;
+}
+
+void vtkHexahedralReferenceRenderer::AddLight(vtkLight* light)
+{
+  this->Lights->AddItem(light);
+  this->Modified();
+}
+
+void vtkHexahedralReferenceRenderer::RemoveAllLights()
+{
+  this->Lights->RemoveAllItems();
+  this->Modified();
+}
+
+vtkLightCollection* vtkHexahedralReferenceRenderer::GetLights()
+{
+  return this->Lights;
 }
 
 int vtkHexahedralReferenceRenderer::FillInputPortInformation(int, vtkInformation* info)
@@ -1283,6 +1372,26 @@ int vtkHexahedralReferenceRenderer::RequestData(
   scene.Tolerance = this->ErrorTolerance;
   scene.BlendMode = this->BlendMode;
   scene.UnitDistance = cache.TF->GetUnitDistance();
+  scene.Shade = vtkHexVolumeLighting::Shades(this->VolumeProperty, this->BlendMode);
+  if (scene.Shade)
+  {
+    vtkLightCollection* lights = this->Lights;
+    vtkNew<vtkLightCollection> headlight;
+    if (lights->GetNumberOfItems() == 0)
+    {
+      vtkNew<vtkLight> light; // vtkRenderer's automatic light
+      light->SetLightTypeToHeadlight();
+      headlight->AddItem(light);
+      lights = headlight;
+    }
+    const int on = vtkHexVolumeLighting::MakeLightingModel(this->VolumeProperty, lights, this->TwoSidedLighting, scene.Lighting);
+    if (on > hvn::kMaxLights)
+    {
+      vtkWarningMacro("Shading uses the first " << hvn::kMaxLights << " of " << on << " lights.");
+    }
+    const double* center = cache.Mesh->GetCenter();
+    scene.Center = Vec3(center[0], center[1], center[2]);
+  }
   // n(s): the range of the rendered component as vtkDataArray::GetRange computes it
   // (a one-component array renders component 0; -1 on several components: the magnitude).
   double range[2];
@@ -1413,6 +1522,8 @@ void vtkHexahedralReferenceRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "Lights: " << this->Lights->GetNumberOfItems() << "\n";
+  os << indent << "TwoSidedLighting: " << this->TwoSidedLighting << "\n";
   os << indent << "AverageIPScalarRange: " << this->AverageIPScalarRange[0] << " "
      << this->AverageIPScalarRange[1] << "\n";
   os << indent << "VolumeProperty: " << this->VolumeProperty << "\n";

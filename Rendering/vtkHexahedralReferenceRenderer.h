@@ -44,10 +44,13 @@
 
 #include "HexVolumeModule.h" // For export macro
 #include "vtkImageAlgorithm.h"
+#include "vtkLightCollection.h" // For the lights
+#include "vtkNew.h"             // For the lights
 
 #include <memory> // For the cache
 
 class vtkCamera;
+class vtkLight;
 class vtkImageData;
 class vtkVolumeProperty;
 
@@ -122,6 +125,25 @@ public:
   vtkGetVectorMacro(AverageIPScalarRange, double, 2);
   ///@}
 
+  ///@{
+  /**
+   * Lights for shading (the volume property's Shade, in composite and isosurface
+   * blending; docs/blend-modes.md), as a renderer's: world coordinates (transformed
+   * position and focal point). None (default): one headlight, as vtkRenderer's
+   * automatic light.
+   */
+  void AddLight(vtkLight* light);
+  void RemoveAllLights();
+  vtkLightCollection* GetLights();
+  ///@}
+
+  ///@{
+  /// Two-sided lighting, as vtkRenderer's (default on).
+  vtkSetMacro(TwoSidedLighting, bool);
+  vtkGetMacro(TwoSidedLighting, bool);
+  vtkBooleanMacro(TwoSidedLighting, bool);
+  ///@}
+
   /// Seconds the last update spent tracing rays.
   vtkGetMacro(LastRenderTime, double);
   /// Exact field evaluations (trilinear inversions) in the last update.
@@ -150,6 +172,8 @@ protected:
   int ScalarComponent = -1;
   int BlendMode = 0;
   double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
+  vtkNew<vtkLightCollection> Lights;
+  bool TwoSidedLighting = true;
   double LastRenderTime = 0.0;
   vtkIdType NumberOfFieldEvaluations = 0;
   vtkIdType NumberOfInversionFailures = 0;

@@ -15,6 +15,7 @@
 #include "vtkContourValues.h"
 #include "vtkDoubleArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHexahedralTestMeshSource.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
 #include "vtkLinearizedTransferFunction.h"
@@ -329,6 +330,99 @@ int Shading(int size)
   return EXIT_SUCCESS;
 }
 
+/// The reference renderer's image of the scene's view with the scene's blend mode,
+/// iso-values, shading and lights, over black, 8-bit.
+vtkSmartPointer<vtkImageData> Reference(hvtest::MapperScene& scene, vtkUnstructuredGrid* mesh, int size)
+{
+  vtkNew<vtkHexahedralReferenceRenderer> reference;
+  reference->SetInputData(mesh);
+  reference->SetVolumeProperty(scene.Property);
+  reference->SetCamera(scene.Camera());
+  reference->SetImageSize(size, size);
+  reference->SetBlendMode(scene.Mapper->GetBlendMode());
+  reference->SetTwoSidedLighting(scene.Renderer->GetTwoSidedLighting());
+  vtkCollectionSimpleIterator it;
+  scene.Renderer->GetLights()->InitTraversal(it);
+  while (vtkLight* light = scene.Renderer->GetLights()->GetNextLight(it))
+  {
+    reference->AddLight(light);
+  }
+  vtkNew<vtkPremultipliedOverBackground> over;
+  over->SetInputConnection(reference->GetOutputPort());
+  over->Update();
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(over->GetOutput());
+  return out;
+}
+
+/// Curved meshes (an annular sector; a jittered, twisted box), every blend mode and
+/// shading, both methods at the tolerance 1/512 (curved cells followed), against the
+/// reference renderer: blend modes within 1/255 at the worst pixel, shading within
+/// 1/255 RMSE.
+int CurvedAgainstReference(int size)
+{
+  vtkNew<vtkHexahedralTestMeshSource> sector;
+  sector->SetShapeToAnnularSector();
+  sector->SetResolution(3, 6, 2);
+  sector->SetSectorAngle(150.0);
+  sector->SetJitter(0.2);
+  vtkNew<vtkHexahedralTestMeshSource> box;
+  box->SetShapeToBox();
+  box->SetResolution(4, 4, 4);
+  box->SetJitter(0.3);
+  box->SetTwist(40.0);
+  int failures = 0;
+  for (vtkHexahedralTestMeshSource* source : { sector.Get(), box.Get() })
+  {
+    source->Update();
+    vtkUnstructuredGrid* mesh = source->GetOutput();
+    const char* meshName = source == sector.Get() ? "annular sector" : "jittered twisted box";
+    double range[2];
+    mesh->GetPointData()->GetScalars()->GetRange(range);
+    hvtest::MapperScene scene(size, size);
+    scene.Window->SetMultiSamples(0);
+    scene.Mapper->SetInputData(mesh);
+    scene.Mapper->SetErrorTolerance(1.0 / 512.0);
+    hvtest::CoolToWarm(scene.Property, range[0], range[1], 0.5 * (mesh->GetLength() / 4.0));
+    scene.Property->SetInterpolationTypeToLinear();
+    scene.Property->GetIsoSurfaceValues()->SetValue(0, range[0] + 0.4 * (range[1] - range[0]));
+    scene.Property->GetIsoSurfaceValues()->SetValue(1, range[0] + 0.7 * (range[1] - range[0]));
+    hvtest::AimCamera(scene.Camera(), mesh->GetBounds(), 35.0, 30.0);
+    struct Case
+    {
+      int Mode;
+      bool Shade;
+    };
+    for (const Case& c : { Case{ vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false },
+           Case{ vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, false }, Case{ vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, false },
+           Case{ vtkVolumeMapper::ADDITIVE_BLEND, false }, Case{ vtkVolumeMapper::ISOSURFACE_BLEND, false },
+           Case{ vtkVolumeMapper::COMPOSITE_BLEND, true }, Case{ vtkVolumeMapper::ISOSURFACE_BLEND, true } })
+    {
+      scene.Mapper->SetBlendMode(c.Mode);
+      scene.Property->SetShade(c.Shade ? 1 : 0);
+      vtkSmartPointer<vtkImageData> truth = Reference(scene, mesh, size);
+      for (int method : { vtkHexahedralRayCastMapper::QUADRATURE, vtkHexahedralRayCastMapper::ADAPTIVE_LINEAR })
+      {
+        scene.Mapper->SetIntegrationMethod(method);
+        vtkSmartPointer<vtkImageData> ours = scene.Render();
+        const hvtest::ImageErrors e = hvtest::Compare8Bit(ours, truth);
+        const std::string name = std::string(meshName) + ", " + kModeNames[c.Mode] + (c.Shade ? " shaded" : "") +
+          (method == vtkHexahedralRayCastMapper::QUADRATURE ? ", quadrature" : ", adaptive") + ", against the reference";
+        const vtkIdType lit = hvtest::LitPixels(truth);
+        std::cout << name << ": RMSE " << e.RMSE << "/255, max " << e.Maximum << "/255 (" << lit << " pixels lit)\n";
+        const bool ok = e.NonFinite == 0 && (c.Shade ? e.RMSE <= 1.0 : e.Maximum <= 1.0) && lit > size * size / 10;
+        if (!ok)
+        {
+          std::cerr << "FAILED: " << name << "\n";
+          ++failures;
+        }
+      }
+    }
+  }
+  HV_CHECK(failures == 0, failures << " comparisons with the reference out of bounds");
+  return EXIT_SUCCESS;
+}
+
 int BadSettings()
 {
   hvtest::MapperScene scene(64, 64);
@@ -362,5 +456,6 @@ int TestHexahedralRayCastMapperBlendModes(int argc, char* argv[])
   HV_RUN(CompareWithVTK(96));
   HV_RUN(ThinIsosurface(96, output));
   HV_RUN(Shading(96));
+  HV_RUN(CurvedAgainstReference(64));
   return EXIT_SUCCESS;
 }
