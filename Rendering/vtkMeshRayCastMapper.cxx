@@ -59,6 +59,7 @@ public:
   // The blend mode last refused with an error (not again until it changes).
   bool BlendModeRefused = false;
   int RefusedBlendMode = 0;
+  bool ShadeWarned = false; // the property's Shade on (this class does not shade), said once
 
   // Everything goes up again (a new context, or the old one released).
   void Invalidate()
@@ -186,8 +187,16 @@ void vtkMeshRayCastMapper::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 // Context, input, and every upload the frame needs; false when nothing is drawn.
-bool vtkMeshRayCastMapper::PrepareBlendMode(vtkRenderer*, vtkVolume*)
+bool vtkMeshRayCastMapper::PrepareBlendMode(vtkRenderer*, vtkVolume* vol)
 {
+  // Unshaded only: said once per time shading is turned on, then drawn unshaded.
+  const bool shade = vol->GetProperty()->GetShade(0) != 0;
+  if (shade && !this->Base->ShadeWarned)
+  {
+    vtkWarningMacro("Shading is not supported by " << this->GetClassName()
+                                                   << ": drawn unshaded (the hexahedral methods shade).");
+  }
+  this->Base->ShadeWarned = shade;
   return true;
 }
 

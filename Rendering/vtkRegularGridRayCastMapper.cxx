@@ -109,6 +109,7 @@ public:
   // The blend mode last refused with an error (not again until it changes).
   bool BlendModeRefused = false;
   int RefusedBlendMode = 0;
+  bool ShadeWarned = false; // the property's Shade on, said once
 
   void Invalidate()
   {
@@ -215,6 +216,14 @@ void vtkRegularGridRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   impl.BlendModeRefused = false;
+  // Unshaded only: said once per time shading is turned on, then drawn unshaded.
+  const bool shade = vol->GetProperty() && vol->GetProperty()->GetShade(0) != 0;
+  if (shade && !impl.ShadeWarned)
+  {
+    vtkWarningMacro("Shading is not supported by vtkRegularGridRayCastMapper: drawn unshaded (the hexahedral "
+                    "methods shade).");
+  }
+  impl.ShadeWarned = shade;
   std::string error;
   if (!impl.Passes.SetContext(ren, error))
   {

@@ -1,0 +1,99 @@
+#!/usr/bin/python3
+"""The cost of the blend modes and shading (issue #17), in one run.
+
+Composite rendering without shading, by this build's hexvolume-render and by a baseline
+build's (the commit before the blend modes, given with --baseline), interleaved round
+by round so that the machine's noise falls on both alike; then every blend mode and
+shading with this build. Per dataset and method: the median over rounds of each CLI
+run's median frame time (--frames with --camera-path), and the ratio to this build's
+composite. Writes results.csv and prints a table.
+
+    Testing/Benchmark/blend_cost.py --baseline OLD/build/vtk/bin/hexvolume-render \
+        --output bench/blend [--rounds 5] [--size 256]
+"""
+import argparse
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+# (name, extra CLI arguments)
+VARIANTS = [
+    ("composite", []),
+    ("composite-shaded", ["--shade"]),
+    ("maximum", ["--blend-mode", "maximum"]),
+    ("minimum", ["--blend-mode", "minimum"]),
+    ("average", ["--blend-mode", "average"]),
+    ("additive", ["--blend-mode", "additive"]),
+    ("isosurface", ["--blend-mode", "isosurface", "--iso-values", "ISO"]),
+    ("isosurface-shaded", ["--blend-mode", "isosurface", "--iso-values", "ISO", "--shade"]),
+]
+
+
+def run(cli, arguments, workdir):
+    result = subprocess.run([cli] + arguments + ["--json"], capture_output=True, text=True, cwd=workdir)
+    if result.returncode != 0:
+        return None, result.stderr.strip().splitlines()[-1:] or ["exit %d" % result.returncode]
+    return json.loads(result.stdout), None
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--baseline", required=True, help="the baseline build's hexvolume-render")
+    parser.add_argument("--cli", default=os.path.join(REPO, "build", "vtk", "bin", "hexvolume-render"))
+    parser.add_argument("--data", default=os.environ.get("HEXVOLUME_DATA_DIR", os.path.join(REPO, "..", "shared", "data")))
+    parser.add_argument("--output", default=os.path.join(REPO, "bench", "blend"))
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--size", type=int, default=256)
+    parser.add_argument("--frames", type=int, default=8)
+    args = parser.parse_args()
+    datasets = [("builtin", [], "0.3,0.6"), ("bluntfin", [os.path.join(args.data, "bluntfin", "bluntfin.vts")], "1.5,3")]
+    methods = ["quadrature", "adaptive"]
+    os.makedirs(args.output, exist_ok=True)
+    times = {}  # (dataset, method, build, variant) -> [median frame s per round]
+    failures = {}
+    with tempfile.TemporaryDirectory() as workdir:
+        for round_ in range(args.rounds):
+            for name, files, iso in datasets:
+                for method in methods:
+                    common = files + ["--method", method, "--size", "%dx%d" % (args.size, args.size), "--frames",
+                                      str(args.frames), "--camera-path", "--output", os.path.join(workdir, "out.png")]
+                    if name == "bluntfin":
+                        common += ["--array", "Density"]
+                    runs = [("baseline", args.baseline, "composite", [])] + [
+                        ("this", args.cli, v, [iso if a == "ISO" else a for a in extra]) for v, extra in VARIANTS]
+                    for build, cli, variant, extra in runs:
+                        out, error = run(cli, common + extra, workdir)
+                        key = (name, method, build, variant)
+                        if out is None:
+                            failures[key] = error
+                            continue
+                        times.setdefault(key, []).append(out["median_frame_s"])
+            print("round %d of %d done" % (round_ + 1, args.rounds), flush=True)
+    rows = []
+    for (name, method, build, variant), values in sorted(times.items()):
+        composite = times.get((name, method, "this", "composite"))
+        median = statistics.median(values)
+        rows.append({"dataset": name, "method": method, "build": build, "variant": variant, "rounds": len(values),
+                     "median_frame_s": median,
+                     "ratio_to_composite": median / statistics.median(composite) if composite else None})
+    with open(os.path.join(args.output, "results.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        writer.writeheader()
+        writer.writerows(rows)
+    print("%-9s %-10s %-8s %-18s %10s %8s" % ("dataset", "method", "build", "variant", "median s", "ratio"))
+    for r in rows:
+        print("%-9s %-10s %-8s %-18s %10.4f %8.3f" % (r["dataset"], r["method"], r["build"], r["variant"],
+                                                     r["median_frame_s"], r["ratio_to_composite"] or 0.0))
+    for key, error in failures.items():
+        print("FAILED", key, error, file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
