@@ -1,11 +1,10 @@
 #include "vtkHexahedralRayCastMapper.h"
 
-#include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
-#include "vtkHexVolumeLighting.h"
+#include "vtkHexVolumeBlending.h"
 #include "vtkHexVolumeNumerics.h"
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralMesh.h"
@@ -594,17 +593,7 @@ bool vtkHexahedralRayCastMapper::PrepareBlendMode(vtkRenderer* ren, vtkVolume* v
   {
     return true;
   }
-  vtkContourValues* contours = property->GetIsoSurfaceValues();
-  for (int i = 0; contours && i < contours->GetNumberOfContours(); ++i)
-  {
-    const double v = contours->GetValue(i);
-    if (std::isfinite(v))
-    {
-      values.push_back(v);
-    }
-  }
-  std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
+  values = vtkHexVolumeBlending::IsoValues(property);
   if (values.empty())
   {
     vtkWarningMacro("Isosurface blending with no (finite) iso-values in the volume property: nothing is drawn.");
@@ -627,13 +616,13 @@ void vtkHexahedralRayCastMapper::PrepareShading(vtkRenderer* ren, vtkVolume* vol
 {
   Internals& impl = *this->Impl;
   vtkVolumeProperty* property = vol->GetProperty();
-  impl.Shade = vtkHexVolumeLighting::Shades(property, this->BlendMode);
+  impl.Shade = vtkHexVolumeBlending::Shades(property, this->BlendMode);
   if (!impl.Shade)
   {
     return;
   }
   hvn::LightingModel<double> model;
-  const int on = vtkHexVolumeLighting::MakeLightingModel(property, ren->GetLights(), ren->GetTwoSidedLighting() != 0, model);
+  const int on = vtkHexVolumeBlending::MakeLightingModel(property, ren->GetLights(), ren->GetTwoSidedLighting() != 0, model);
   if (on > hvn::kMaxLights)
   {
     vtkWarningMacro("Shading uses the first " << hvn::kMaxLights << " of the renderer's " << on << " lights.");

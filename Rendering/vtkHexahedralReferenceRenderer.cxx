@@ -5,7 +5,7 @@
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
-#include "vtkHexVolumeLighting.h"
+#include "vtkHexVolumeBlending.h"
 #include "vtkHexVolumeNumerics.h"
 #include "vtkLight.h"
 #include "vtkHexahedralMesh.h"
@@ -1300,17 +1300,7 @@ int vtkHexahedralReferenceRenderer::RequestData(
   std::vector<double> isoValues;
   if (this->BlendMode == vtkVolumeMapper::ISOSURFACE_BLEND)
   {
-    vtkContourValues* values = this->VolumeProperty->GetIsoSurfaceValues();
-    for (int k = 0; k < values->GetNumberOfContours(); ++k)
-    {
-      const double v = values->GetValue(k);
-      if (std::isfinite(v))
-      {
-        isoValues.push_back(v);
-      }
-    }
-    std::sort(isoValues.begin(), isoValues.end());
-    isoValues.erase(std::unique(isoValues.begin(), isoValues.end()), isoValues.end());
+    isoValues = vtkHexVolumeBlending::IsoValues(this->VolumeProperty);
     if (isoValues.empty())
     {
       vtkWarningMacro("ISOSURFACE_BLEND with no iso-values (vtkVolumeProperty::GetIsoSurfaceValues()); "
@@ -1372,7 +1362,7 @@ int vtkHexahedralReferenceRenderer::RequestData(
   scene.Tolerance = this->ErrorTolerance;
   scene.BlendMode = this->BlendMode;
   scene.UnitDistance = cache.TF->GetUnitDistance();
-  scene.Shade = vtkHexVolumeLighting::Shades(this->VolumeProperty, this->BlendMode);
+  scene.Shade = vtkHexVolumeBlending::Shades(this->VolumeProperty, this->BlendMode);
   if (scene.Shade)
   {
     vtkLightCollection* lights = this->Lights;
@@ -1384,7 +1374,7 @@ int vtkHexahedralReferenceRenderer::RequestData(
       headlight->AddItem(light);
       lights = headlight;
     }
-    const int on = vtkHexVolumeLighting::MakeLightingModel(this->VolumeProperty, lights, this->TwoSidedLighting, scene.Lighting);
+    const int on = vtkHexVolumeBlending::MakeLightingModel(this->VolumeProperty, lights, this->TwoSidedLighting, scene.Lighting);
     if (on > hvn::kMaxLights)
     {
       vtkWarningMacro("Shading uses the first " << hvn::kMaxLights << " of " << on << " lights.");

@@ -69,9 +69,9 @@ list(APPEND _hv_shader_headers "${_hv_header}")
 vtk_module_add_module(HexVolume::HexVolume
   CLASSES         ${_hv_classes}
   SOURCES         "${_hv_root}/Rendering/vtkHexVolumeNumerics.cxx"
-                  "${_hv_root}/Rendering/vtkHexVolumeLighting.cxx"
+                  "${_hv_root}/Rendering/vtkHexVolumeBlending.cxx"
                   "${_hv_root}/Rendering/vtkHexVolumeRayCastPasses.cxx" ${_hv_shader_sources}
-  NOWRAP_HEADERS  "${_hv_root}/Rendering/vtkHexVolumeNumerics.h" "${_hv_root}/Rendering/vtkHexVolumeLighting.h"
+  NOWRAP_HEADERS  "${_hv_root}/Rendering/vtkHexVolumeNumerics.h" "${_hv_root}/Rendering/vtkHexVolumeBlending.h"
   PRIVATE_HEADERS "${_hv_root}/Rendering/vtkHexVolumeRayCastPasses.h" ${_hv_shader_headers})
 vtk_module_include(HexVolume::HexVolume
   PUBLIC

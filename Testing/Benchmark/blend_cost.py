@@ -5,7 +5,7 @@ Composite rendering without shading, by this build's hexvolume-render and by a b
 build's (the commit before the blend modes, given with --baseline), interleaved round
 by round so that the machine's noise falls on both alike; then every blend mode and
 shading with this build. Per dataset and method: the median over rounds of each CLI
-run's median frame time (--frames with --camera-path), and the ratio to this build's
+run's time per frame (the median of --frames, with --camera-path), and the ratio to this build's
 composite. Writes results.csv and prints a table.
 
     Testing/Benchmark/blend_cost.py --baseline OLD/build/vtk/bin/hexvolume-render \
@@ -51,7 +51,9 @@ def main():
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--size", type=int, default=256)
     parser.add_argument("--frames", type=int, default=8)
+    parser.add_argument("--variants", help="comma-separated subset of " + ",".join(v for v, _ in VARIANTS))
     args = parser.parse_args()
+    variants = [v for v in VARIANTS if not args.variants or v[0] in args.variants.split(",")]
     datasets = [("builtin", [], "0.3,0.6"), ("bluntfin", [os.path.join(args.data, "bluntfin", "bluntfin.vts")], "1.5,3")]
     methods = ["quadrature", "adaptive"]
     os.makedirs(args.output, exist_ok=True)
@@ -66,14 +68,14 @@ def main():
                     if name == "bluntfin":
                         common += ["--array", "Density"]
                     runs = [("baseline", args.baseline, "composite", [])] + [
-                        ("this", args.cli, v, [iso if a == "ISO" else a for a in extra]) for v, extra in VARIANTS]
+                        ("this", args.cli, v, [iso if a == "ISO" else a for a in extra]) for v, extra in variants]
                     for build, cli, variant, extra in runs:
                         out, error = run(cli, common + extra, workdir)
                         key = (name, method, build, variant)
                         if out is None:
                             failures[key] = error
                             continue
-                        times.setdefault(key, []).append(out["median_frame_s"])
+                        times.setdefault(key, []).append(out["time_per_frame_s"])
             print("round %d of %d done" % (round_ + 1, args.rounds), flush=True)
     rows = []
     for (name, method, build, variant), values in sorted(times.items()):

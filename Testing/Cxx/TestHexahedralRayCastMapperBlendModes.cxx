@@ -190,10 +190,13 @@ int ThinIsosurface(int size, const std::string& outputDirectory)
   scene.Property->GetRGBTransferFunction()->GetColor(iso, rgb);
   const double alpha = scene.Property->GetScalarOpacity()->GetValue(iso);
   // The pixels whose ray crosses the layer's square {x = 0, |y|, |z| < 0.5} away from
-  // its edges.
-  int inside = 0, drawn = 0;
+  // its edges: how many there are, how many each image draws, and our worst channel.
+  int inside = 0, drawn = 0, drawnByVTK = 0;
   double worst = 0.0;
+  vtkSmartPointer<vtkImageData> theirs = RenderVTK(image, scene.Property, camera, size,
+    vtkVolumeMapper::ISOSURFACE_BLEND, 0.5 * h);
   const unsigned char* p = static_cast<unsigned char*>(ours->GetScalarPointer());
+  const unsigned char* q = static_cast<unsigned char*>(theirs->GetScalarPointer());
   for (int j = 0; j < size; ++j)
   {
     for (int i = 0; i < size; ++i)
@@ -208,30 +211,13 @@ int ThinIsosurface(int size, const std::string& outputDirectory)
       }
       ++inside;
       const unsigned char* pixel = p + 3 * (i + size * j);
+      const unsigned char* pixelVTK = q + 3 * (i + size * j);
       drawn += (pixel[0] | pixel[1] | pixel[2]) ? 1 : 0;
+      drawnByVTK += (pixelVTK[0] | pixelVTK[1] | pixelVTK[2]) ? 1 : 0;
       for (int k = 0; k < 3; ++k)
       {
         const double expected = 255.0 * (alpha * rgb[k] + (1.0 - alpha) * alpha * rgb[k]);
         worst = std::max(worst, std::abs(pixel[k] - expected));
-      }
-    }
-  }
-  vtkSmartPointer<vtkImageData> theirs = RenderVTK(image, scene.Property, camera, size,
-    vtkVolumeMapper::ISOSURFACE_BLEND, 0.5 * h);
-  const unsigned char* q = static_cast<unsigned char*>(theirs->GetScalarPointer());
-  int drawnByVTK = 0;
-  for (int j = 0; j < size; ++j)
-  {
-    for (int i = 0; i < size; ++i)
-    {
-      const hvtest::Ray ray = hvtest::PixelRay(camera, size, size, i, j);
-      const double t = -ray.Origin[0] / ray.Direction[0];
-      const double y = ray.Origin[1] + t * ray.Direction[1];
-      const double z = ray.Origin[2] + t * ray.Direction[2];
-      if (std::abs(y) < 0.45 && std::abs(z) < 0.45)
-      {
-        const unsigned char* pixel = q + 3 * (i + size * j);
-        drawnByVTK += (pixel[0] | pixel[1] | pixel[2]) ? 1 : 0;
       }
     }
   }

@@ -1,19 +1,41 @@
-#include "vtkHexVolumeLighting.h"
+#include "vtkHexVolumeBlending.h"
 
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
 
+#include "vtkContourValues.h"
+
+#include <algorithm>
+#include <cmath>
+
 namespace hvn = vtkHexVolumeNumerics;
 
-bool vtkHexVolumeLighting::Shades(vtkVolumeProperty* property, int blendMode)
+std::vector<double> vtkHexVolumeBlending::IsoValues(vtkVolumeProperty* property)
+{
+  std::vector<double> values;
+  vtkContourValues* contours = property ? property->GetIsoSurfaceValues() : nullptr;
+  for (int i = 0; contours && i < contours->GetNumberOfContours(); ++i)
+  {
+    const double v = contours->GetValue(i);
+    if (std::isfinite(v))
+    {
+      values.push_back(v);
+    }
+  }
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  return values;
+}
+
+bool vtkHexVolumeBlending::Shades(vtkVolumeProperty* property, int blendMode)
 {
   return property && property->GetShade(0) != 0 &&
     (blendMode == vtkVolumeMapper::COMPOSITE_BLEND || blendMode == vtkVolumeMapper::ISOSURFACE_BLEND);
 }
 
-int vtkHexVolumeLighting::MakeLightingModel(
+int vtkHexVolumeBlending::MakeLightingModel(
   vtkVolumeProperty* property, vtkLightCollection* lights, bool twoSided, hvn::LightingModel<double>& m)
 {
   m.Ambient = property->GetAmbient(0);
