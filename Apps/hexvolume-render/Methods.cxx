@@ -64,7 +64,24 @@ bool hexvolume::SupportsBlendMode(const std::string& method, const std::string& 
   {
     return true;
   }
-  if (mode < 0 || IsReferenceMethod(method)) // the reference renders composite only (so far)
+  if (mode < 0)
+  {
+    return false;
+  }
+  if (IsReferenceMethod(method)) // vtkHexahedralReferenceRenderer: all six modes
+  {
+    return true;
+  }
+  if (IsVtkMethod(method))
+  {
+    return method == "vtk-gpu-resampled";
+  }
+  return vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::GetMethodFromName(method.c_str()), mode);
+}
+
+bool hexvolume::SupportsShading(const std::string& method)
+{
+  if (IsReferenceMethod(method))
   {
     return false;
   }
@@ -72,7 +89,14 @@ bool hexvolume::SupportsBlendMode(const std::string& method, const std::string& 
   {
     return method == "vtk-gpu-resampled";
   }
-  return vtkHexVolumeMapper::IsBlendModeSupported(vtkHexVolumeMapper::GetMethodFromName(method.c_str()), mode);
+  switch (vtkHexVolumeMapper::GetMethodFromName(method.c_str()))
+  {
+    case vtkHexVolumeMapper::QUADRATURE:
+    case vtkHexVolumeMapper::ADAPTIVE_LINEAR:
+      return true;
+    default:
+      return false;
+  }
 }
 
 const char* hexvolume::MethodDescription(const std::string& name)

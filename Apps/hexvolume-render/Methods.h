@@ -23,9 +23,15 @@ bool IsReferenceMethod(const std::string& name);
 bool IsMeshMethod(const std::string& name);
 
 /// Whether the method renders the blend mode (a vtkHexVolumeMapper::GetBlendModeName()):
-/// composite, every method; the others, the hexahedral methods and vtk-gpu-resampled
-/// (vtkGPUVolumeRayCastMapper's own blend modes).
+/// composite, every method; the others, the hexahedral methods, the reference and
+/// vtk-gpu-resampled (vtkGPUVolumeRayCastMapper's own blend modes).
 bool SupportsBlendMode(const std::string& method, const std::string& blendMode);
+
+/// Whether the method shades (vtkVolumeProperty::ShadeOn, the renderer's lights): the
+/// hexahedral methods (quadrature, adaptive) and vtk-gpu-resampled (VTK's own shading).
+/// The tetrahedral and regular methods, VTK's unstructured mappers and the reference
+/// do not.
+bool SupportsShading(const std::string& method);
 
 /// The method's line in --help.
 const char* MethodDescription(const std::string& name);

@@ -4,6 +4,8 @@
 #include "Methods.h"
 
 #include "vtkHexVolumeMapper.h"
+#include "vtkNew.h"
+#include "vtkVolumeProperty.h"
 
 #include "vtksys/CommandLineArguments.hxx"
 
@@ -13,6 +15,7 @@
 #include <functional>
 #include <ostream>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 namespace
@@ -133,7 +136,7 @@ std::string BlendModeHelp()
   {
     names += std::string(names.empty() ? "" : "|") + vtkHexVolumeMapper::GetBlendModeName(mode);
   }
-  return help + "\n" + names + "\n(other than composite: quadrature, adaptive, vtk-gpu-resampled)";
+  return help + "\n" + names + "\n(other than composite: quadrature, adaptive, reference, vtk-gpu-resampled)";
 }
 
 /// A number that must be positive, for the options whose 0 would mean "the default".
@@ -145,6 +148,28 @@ double ParsePositive(const std::string& option, const std::string& v)
     throw InputError(option + " must be positive");
   }
   return x;
+}
+
+/// A lighting coefficient of --shade, in [lo, hi].
+double ParseCoefficient(const std::string& option, const std::string& v, double lo, double hi)
+{
+  const double x = hexvolume::ParseNumber(option, v);
+  if (!(x >= lo && x <= hi))
+  {
+    std::ostringstream range;
+    range << lo << ".." << hi;
+    throw InputError(option + " must be in " + range.str());
+  }
+  return x;
+}
+
+/// The default of a vtkVolumeProperty lighting coefficient, for --help.
+std::string DefaultOf(double (vtkVolumeProperty::*get)(int))
+{
+  vtkNew<vtkVolumeProperty> property;
+  std::ostringstream text;
+  text << "(default " << ((*property).*get)(0) << ", vtkVolumeProperty's)";
+  return text.str();
 }
 
 std::string MethodHelp()
@@ -212,6 +237,33 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
         o.HasAverageRange = true;
         o.AverageRange[0] = range[0];
         o.AverageRange[1] = range[1];
+      } },
+    { "--shade", nullptr, nullptr,
+      "shade the volume (vtkVolumeProperty::ShadeOn: VTK's volume lighting with\n"
+      "the renderer's lights, the gradient of the field as the normal); composite\n"
+      "and isosurface blend modes; quadrature, adaptive, vtk-gpu-resampled",
+      [&o](Value, Value) { o.Shade = true; } },
+    { "--ambient", nullptr, "A", "ambient coefficient of --shade, 0..1 " + DefaultOf(&vtkVolumeProperty::GetAmbient),
+      [&o](Value a, Value v) {
+        o.Ambient = ParseCoefficient(a, v, 0.0, 1.0);
+        o.HasAmbient = true;
+      } },
+    { "--diffuse", nullptr, "D", "diffuse coefficient of --shade, 0..1 " + DefaultOf(&vtkVolumeProperty::GetDiffuse),
+      [&o](Value a, Value v) {
+        o.Diffuse = ParseCoefficient(a, v, 0.0, 1.0);
+        o.HasDiffuse = true;
+      } },
+    { "--specular", nullptr, "S",
+      "specular coefficient of --shade, 0..1 " + DefaultOf(&vtkVolumeProperty::GetSpecular),
+      [&o](Value a, Value v) {
+        o.Specular = ParseCoefficient(a, v, 0.0, 1.0);
+        o.HasSpecular = true;
+      } },
+    { "--specular-power", nullptr, "P",
+      "specular power of --shade, 0..128 " + DefaultOf(&vtkVolumeProperty::GetSpecularPower),
+      [&o](Value a, Value v) {
+        o.SpecularPower = ParseCoefficient(a, v, 0.0, 128.0);
+        o.HasSpecularPower = true;
       } },
     { "--image-sample-distance", nullptr, "S",
       "cast rays every S pixels, 1..32, and interpolate (mesh methods);\n"
@@ -359,6 +411,37 @@ void CheckBlendMode(const Options& o)
   }
 }
 
+/// The shading options agree with each other, the blend mode and the method.
+void CheckShading(const Options& o)
+{
+  const std::pair<bool, const char*> coefficients[] = { { o.HasAmbient, "--ambient" },
+    { o.HasDiffuse, "--diffuse" }, { o.HasSpecular, "--specular" }, { o.HasSpecularPower, "--specular-power" } };
+  for (const auto& c : coefficients)
+  {
+    if (c.first && !o.Shade)
+    {
+      throw InputError(std::string(c.second) + " needs --shade");
+    }
+  }
+  if (!o.Shade)
+  {
+    return;
+  }
+  if (!hexvolume::SupportsShading(o.Method))
+  {
+    throw InputError("shading is not supported by method " + o.Method +
+      "; use the hexahedral methods (quadrature, adaptive) or vtk-gpu-resampled");
+  }
+  if (o.BlendMode != "composite" && o.BlendMode != "isosurface")
+  {
+    throw InputError("--shade needs --blend-mode composite or isosurface (the blend mode is " + o.BlendMode + ")");
+  }
+  if (o.CompareReference)
+  {
+    throw InputError("shading is not supported by method reference, which --compare-reference renders");
+  }
+}
+
 /// An argument that is no option: the input file, given once.
 void TakeOperand(const std::string& a, Options& o)
 {
@@ -440,6 +523,7 @@ hexvolume::Action hexvolume::ParseOptions(int argc, char* argv[], Options& optio
   if (action == Action::Render)
   {
     CheckBlendMode(options);
+    CheckShading(options);
   }
   return action;
 }

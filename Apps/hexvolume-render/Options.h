@@ -21,6 +21,11 @@ struct Options
   std::vector<double> IsoValues;       // --iso-values (isosurface)
   bool HasAverageRange = false;        // --average-range given (average); else all scalars
   double AverageRange[2] = { 0.0, 0.0 };
+  bool Shade = false; // --shade: vtkVolumeProperty::ShadeOn, lit by the renderer's lights
+  // --ambient, --diffuse, --specular, --specular-power (only with --shade): each one
+  // given is set on the volume property; the others keep vtkVolumeProperty's defaults.
+  bool HasAmbient = false, HasDiffuse = false, HasSpecular = false, HasSpecularPower = false;
+  double Ambient = 0.0, Diffuse = 0.0, Specular = 0.0, SpecularPower = 0.0;
   int Resample[3] = { 128, 128, 128 };
   double Step = 0.0; // 0: the regular methods' default
   int Width = 256;

@@ -9,6 +9,7 @@
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
 #include "vtkPremultipliedOverBackground.h"
+#include "vtkVolumeProperty.h"
 
 #include <cmath>
 #include <ostream>
@@ -112,6 +113,13 @@ void hexvolume::PrintReport(
     if (o.HasAverageRange)
     {
       os << ", \"average_range\": [" << o.AverageRange[0] << ", " << o.AverageRange[1] << "]";
+    }
+    vtkVolumeProperty* property = scene.Property;
+    os << ", \"shade\": " << (property->GetShade() ? "true" : "false");
+    if (property->GetShade())
+    {
+      os << ", \"ambient\": " << property->GetAmbient() << ", \"diffuse\": " << property->GetDiffuse()
+         << ", \"specular\": " << property->GetSpecular() << ", \"specular_power\": " << property->GetSpecularPower();
     }
     if (result.Compared)
     {

@@ -46,6 +46,12 @@ RenderResult RenderReference(const Scene& scene, const Options& o)
   renderer->SetImageSize(o.Width, o.Height);
   renderer->SetErrorTolerance(o.Tolerance);
   renderer->SetNumberOfThreads(o.Threads);
+  // The iso-values are the volume property's (GetIsoSurfaceValues(), set by BuildScene).
+  renderer->SetBlendMode(vtkHexVolumeMapper::GetBlendModeFromName(o.BlendMode.c_str()));
+  if (o.HasAverageRange)
+  {
+    renderer->SetAverageIPScalarRange(o.AverageRange[0], o.AverageRange[1]);
+  }
   const double start = vtkTimerLog::GetUniversalTime();
   renderer->Update();
   RenderResult result;

@@ -348,6 +348,24 @@ void hexvolume::BuildScene(const Options& o, vtkHexVolumeRenderOutputWindow* mes
   {
     iso->SetValue(static_cast<int>(i), o.IsoValues[i]);
   }
+  // --shade: component 0, the one rendered; what is not given keeps VTK's default.
+  scene.Property->SetShade(o.Shade ? 1 : 0);
+  if (o.HasAmbient)
+  {
+    scene.Property->SetAmbient(o.Ambient);
+  }
+  if (o.HasDiffuse)
+  {
+    scene.Property->SetDiffuse(o.Diffuse);
+  }
+  if (o.HasSpecular)
+  {
+    scene.Property->SetSpecular(o.Specular);
+  }
+  if (o.HasSpecularPower)
+  {
+    scene.Property->SetSpecularPower(o.SpecularPower);
+  }
   SetUpCamera(bounds, o, scene.Camera);
 }
 

@@ -147,6 +147,12 @@ hexvolume::VtkMapper hexvolume::MakeVtkMapper(const std::string& name, const Sce
     scene.Array->GetRange(range, -1);
     result.Property = vtkSmartPointer<vtkVolumeProperty>::New();
     vtkLinearizedTransferFunction::ToImageMapperConvention(scene.Property, range[0], range[1], result.Property);
+    // --shade: the conversion copies the transfer functions only.
+    result.Property->SetShade(scene.Property->GetShade());
+    result.Property->SetAmbient(scene.Property->GetAmbient());
+    result.Property->SetDiffuse(scene.Property->GetDiffuse());
+    result.Property->SetSpecular(scene.Property->GetSpecular());
+    result.Property->SetSpecularPower(scene.Property->GetSpecularPower());
     result.Mapper = mapper;
   }
   return result;

@@ -4,18 +4,30 @@ non-empty PNG with each (VTK's own mappers included), --json is machine-readable
 unknown arrays, bad options) exits with status 2 and exactly one line on stderr, which
 names the first bad argument. Blend modes: a bad --blend-mode, isosurface without
 --iso-values and a method that renders composite only are such bad input; the blend
-mode (and its iso-values or average range) is in the JSON."""
+mode (and its iso-values or average range) is in the JSON; the reference renders the
+modes too (maximum: close to the quadrature method's). Shading: --shade with a method that
+cannot shade (tetrahedral, regular, VTK's unstructured mappers, the reference), a blend
+mode it does not apply in, a lighting coefficient without --shade or out of range are bad
+input; "shade" (and the coefficients, VTK's defaults unless given) is in the JSON; the
+quadrature method's shaded image differs from its unshaded one."""
 import json
 import os
 import subprocess
 import sys
 
+import numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOImage import vtkPNGReader
 
 exe = os.environ["HEXVOLUME_RENDER"]
 bad = os.environ["HEXVOLUME_BAD_DATA_DIR"]
 data = os.environ["HEXVOLUME_DATA_DIR"]
 out = os.environ.get("HEXVOLUME_TEST_OUTPUT_DIR", ".")
+# Measured (llvmpipe): --shade changes the quadrature image by 10.4/255 on average; in
+# maximum mode quadrature is 0.096/255 RMSE from the reference (21.9 from its composite
+# image, what a reference still rendering composite would give). Bounds with margins.
+SHADE_BOUND = 3.0
+MAXIMUM_RMSE_BOUND = 1.0
 
 
 def fail(message):
@@ -124,9 +136,19 @@ cases = [
     ("average range without average", ["--average-range", "0,1"]),
     ("blend mode of a tetrahedral method", ["--method", "tet5", "--blend-mode", "maximum"]),
     ("blend mode of a regular method", ["--method", "regular-post", "--blend-mode", "additive"]),
-    ("blend mode of the reference", ["--method", "reference", "--blend-mode", "minimum"]),
     ("blend mode of VTK's projected tetrahedra", ["--method", "vtk-projected-tetrahedra",
                                                   "--blend-mode", "isosurface", "--iso-values", "0.5"]),
+    ("shade of a tetrahedral method", ["--method", "tet5", "--shade"]),
+    ("shade of a regular method", ["--method", "regular-preint", "--shade"]),
+    ("shade of the reference", ["--method", "reference", "--shade"]),
+    ("shade of VTK's Bunyk mapper", ["--method", "vtk-bunyk", "--shade"]),
+    ("shade in maximum blend mode", ["--shade", "--blend-mode", "maximum"]),
+    ("shade with --compare-reference", ["--shade", "--compare-reference"]),
+    ("ambient without shade", ["--ambient", "0.3"]),
+    ("specular power without shade", ["--specular-power", "20"]),
+    ("bad diffuse", ["--shade", "--diffuse", "1.5"]),
+    ("bad specular", ["--shade", "--specular", "x"]),
+    ("bad specular power", ["--shade", "--specular-power", "-1"]),
 ]
 for folder in (bad, os.path.join(bad, "unrenderable")):
     for name in sorted(os.listdir(folder)):
@@ -142,17 +164,25 @@ for label, args in cases:
     if len(lines) != 1 or not lines[0].startswith("hexvolume-render: "):
         fail("%s: expected one line on stderr, got %r" % (label, lines))
 
-# The messages of the blend-mode refusals say what is wrong.
-for args, words in [(["--blend-mode", "brightest"], "unknown blend mode 'brightest'"),
-                    (["--blend-mode", "isosurface"], "--iso-values"),
-                    (["--method", "tet6", "--blend-mode", "maximum"],
-                     "blend mode maximum is not supported by method tet6; use the hexahedral methods")]:
+# The messages of the blend-mode and shading refusals say what is wrong.
+messages = [(["--blend-mode", "brightest"], "unknown blend mode 'brightest'"),
+            (["--blend-mode", "isosurface"], "--iso-values"),
+            (["--method", "tet6", "--blend-mode", "maximum"],
+             "blend mode maximum is not supported by method tet6; use the hexahedral methods"),
+            (["--ambient", "0.3"], "--ambient needs --shade"),
+            (["--shade", "--blend-mode", "additive"], "--shade needs --blend-mode composite or isosurface"),
+            (["--shade", "--compare-reference"], "shading is not supported by method reference")]
+messages += [(["--method", m, "--shade"], "shading is not supported by method %s" % m)
+             for m in ("tet5", "tet6", "regular-post", "regular-preint", "reference",
+                       "vtk-projected-tetrahedra", "vtk-bunyk", "vtk-zsweep")]
+for args, words in messages:
     rc, _, stderr = run(*args, "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
     if rc != 2 or words not in stderr:
         fail("%s: expected exit 2 and %r, got %d %r" % (args, words, rc, stderr))
 
-# Blend modes reach the JSON (the hexahedral shader's modes are tested by their own
-# tests, not pixels here): composite by default, iso-values and the average range as given.
+# Blend modes and shading reach the JSON (the hexahedral shader's modes are tested by
+# their own tests, not pixels here): composite by default, iso-values and the average
+# range as given.
 blend_runs = [
     ([], {"blend_mode": "composite"}),
     (["--blend-mode", "maximum"], {"blend_mode": "maximum"}),
@@ -162,6 +192,18 @@ blend_runs = [
      {"blend_mode": "average", "average_range": [0.1, 0.9]}),
     (["--method", "vtk-gpu-resampled", "--resample", "32x32x32", "--blend-mode", "minimum"],
      {"blend_mode": "minimum", "method": "vtk-gpu-resampled"}),
+    (["--method", "reference", "--blend-mode", "maximum"], {"blend_mode": "maximum", "method": "reference"}),
+    (["--method", "reference", "--blend-mode", "isosurface", "--iso-values", "0.5"],
+     {"blend_mode": "isosurface", "iso_values": [0.5]}),
+    # Shading: off by default; on, with vtkVolumeProperty's defaults or the values given.
+    ([], {"shade": False}),
+    (["--shade"], {"shade": True, "ambient": 0.1, "diffuse": 0.7, "specular": 0.2, "specular_power": 10}),
+    (["--method", "adaptive", "--shade", "--ambient", "0.3", "--diffuse", "0.5", "--specular", "0.4",
+      "--specular-power", "30", "--blend-mode", "isosurface", "--iso-values", "0.5"],
+     {"shade": True, "ambient": 0.3, "diffuse": 0.5, "specular": 0.4, "specular_power": 30,
+      "blend_mode": "isosurface", "iso_values": [0.5]}),
+    (["--method", "vtk-gpu-resampled", "--resample", "32x32x32", "--shade"],
+     {"shade": True, "method": "vtk-gpu-resampled"}),
 ]
 for args, expected in blend_runs:
     rc, stdout, stderr = run(*args, "--size", "32x32", "--frames", "1", "--json",
@@ -175,6 +217,43 @@ for args, expected in blend_runs:
             fail("%s: JSON %s is %r, expected %r" % (args, key, info.get(key), value))
     if "iso_values" not in expected and "iso_values" in info:
         fail("%s: iso_values in the JSON without isosurface" % (args,))
+    if not info.get("shade") and "ambient" in info:
+        fail("%s: lighting coefficients in the JSON without --shade" % (args,))
+
+
+def read_png(path):
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    return vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars()).astype(float)
+
+
+# A real shaded render: the quadrature method with --shade against without, on the
+# built-in mesh (its default lighting: the headlight).
+shots = {}
+for label, extra in (("unshaded", []), ("shaded", ["--shade"])):
+    png = os.path.join(out, "cli-shade-%s.png" % label)
+    rc, stdout, stderr = run("--method", "quadrature", "--size", "96x96", "--frames", "1", "--json",
+                             "--output", png, *extra)
+    if rc != 0:
+        fail("quadrature %s: exit %d: %s" % (label, rc, stderr))
+    if json.loads(stdout)["shade"] != (label == "shaded"):
+        fail("quadrature %s: JSON shade %r" % (label, json.loads(stdout)["shade"]))
+    shots[label] = read_png(png)[:, :3]
+shade_difference = float(numpy.abs(shots["shaded"] - shots["unshaded"]).mean())
+print("quadrature --shade against unshaded: mean absolute difference %.3f/255 per channel" % shade_difference)
+if not shade_difference > SHADE_BOUND:
+    fail("--shade should change the image by more than %g/255 on average, got %.3f" % (SHADE_BOUND, shade_difference))
+
+# The reference renders the blend modes: maximum, as the quadrature method's, close to it.
+rc, stdout, stderr = run("--method", "quadrature", "--blend-mode", "maximum", "--size", "64x64", "--frames", "1",
+                         "--compare-reference", "--json", "--output", os.path.join(out, "cli-maximum.png"))
+if rc != 0:
+    fail("quadrature --blend-mode maximum --compare-reference: exit %d: %s" % (rc, stderr))
+maximum_rmse = json.loads(stdout)["rmse"]
+print("quadrature --blend-mode maximum: RMSE %.3f/255 against the reference's maximum" % maximum_rmse)
+if not maximum_rmse < MAXIMUM_RMSE_BOUND:
+    fail("maximum blend: quadrature and reference differ by RMSE %.3f/255" % maximum_rmse)
 
 # --list-methods names what --help lists.
 rc, stdout, _ = run("--list-methods")
