@@ -111,6 +111,36 @@ int vtkHexahedralVolumeRepresentation::GetHexVolumeNumberOfIsosurfaces()
   return this->Property->GetIsoSurfaceValues()->GetNumberOfContours();
 }
 
+int vtkHexahedralVolumeRepresentation::GetHexVolumeShade()
+{
+  return this->Property->GetShade();
+}
+
+void vtkHexahedralVolumeRepresentation::SetShade(bool shade)
+{
+  this->Property->SetShade(shade ? 1 : 0);
+}
+
+void vtkHexahedralVolumeRepresentation::SetAmbient(double ambient)
+{
+  this->Property->SetAmbient(ambient);
+}
+
+void vtkHexahedralVolumeRepresentation::SetDiffuse(double diffuse)
+{
+  this->Property->SetDiffuse(diffuse);
+}
+
+void vtkHexahedralVolumeRepresentation::SetSpecular(double specular)
+{
+  this->Property->SetSpecular(specular);
+}
+
+void vtkHexahedralVolumeRepresentation::SetSpecularPower(double power)
+{
+  this->Property->SetSpecularPower(power);
+}
+
 void vtkHexahedralVolumeRepresentation::SetBlendMode(int mode)
 {
   this->HexVolumeMapper->SetBlendMode(mode);

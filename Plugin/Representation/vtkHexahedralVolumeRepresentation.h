@@ -10,8 +10,9 @@
  * usual colour map and opacity editors, ScalarOpacityUnitDistance and the colouring
  * array apply. Only the mapper differs: SetActiveVolumeMapper() keeps HexVolume's.
  *
- * The method and its settings (the blend mode among them; the iso-values go to the
- * volume property, as ParaView's image volume representation puts them) are forwarded
+ * The method and its settings (the blend mode among them; the iso-values, Shade and the
+ * lighting coefficients go to the volume property, as ParaView's image volume
+ * representation puts them) are forwarded
  * to vtkHexVolumeMapper; colouring by a
  * vector's component or magnitude (the colour map's vector mode) picks the mapper's
  * ScalarComponent.
@@ -54,6 +55,18 @@ public:
   ///@}
 
   ///@{
+  /// Forwarded to the volume property (component 0), as vtkImageVolumeRepresentation
+  /// forwards them: ParaView's "Shade" and the display's lighting coefficients. The
+  /// hexahedral methods shade in the Composite and Isosurface blend modes; the others
+  /// do not.
+  void SetShade(bool shade);
+  void SetAmbient(double ambient);
+  void SetDiffuse(double diffuse);
+  void SetSpecular(double specular);
+  void SetSpecularPower(double power);
+  ///@}
+
+  ///@{
   /// The volume property's iso-values (ParaView's "Isosurfaces"), as
   /// vtkImageVolumeRepresentation sets them.
   void SetIsosurfaceValue(int i, double value);
@@ -77,6 +90,8 @@ public:
   /// The mapper's blend mode, and the number of iso-values the volume property has.
   int GetHexVolumeBlendMode();
   int GetHexVolumeNumberOfIsosurfaces();
+  /// Whether the volume property shades (its Shade of component 0).
+  int GetHexVolumeShade();
   ///@}
 
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,

@@ -8,7 +8,10 @@ with "Coarser While Interacting" off, interactive renders are full resolution to
 mapper: at 1/64 cells are marked curved (HexVolumeCurvedCells) and the image stays within
 the tolerance + 2/255 of tolerance 0's; back at 0 none are. "Blend Mode" (ParaView's
 entries and vtkVolumeMapper's values) and "Isosurfaces" reach the mapper and the volume
-property. No render raises an OpenGL error (GLErrors.py)."""
+property. "Shade" (ParaView's, as its image volume representation has it) and the
+display's Specular reach the volume property (the HexVolumeShade information property and
+the representation's vtkVolumeProperty), and the shaded image differs from the unshaded
+one. No render raises an OpenGL error (GLErrors.py)."""
 import os
 import sys
 import tempfile
@@ -155,5 +158,60 @@ print("blend modes (mode, iso-values) after Composite, MaximumIntensity, Isosurf
 # ParaView's own volume representation).
 if states != [(0, 1), (1, 1), (5, 3), (3, 3), (0, 3)]:
     print("FAIL: the Blend Mode and Isosurfaces properties should reach the mapper and the volume property")
+    sys.exit(1)
+
+# Shade, as ParaView's image volume representation has it, and the display's lighting
+# coefficients (its SurfaceRepresentation's, shared with the volume subproxy as ParaView
+# shares them with its image volume representation) reach the volume property.
+def shade_state():
+    display.SMProxy.UpdatePropertyInformation()
+    return display.SMProxy.GetProperty("HexVolumeShade").GetElement(0)
+
+
+names = display.ListProperties()
+print("display lighting properties:", [n for n in names if n in ("Shade", "Ambient", "Diffuse", "Specular",
+                                                                  "SpecularPower", "HexVolumeShade")])
+missing = [n for n in ("Shade", "Ambient", "Diffuse", "Specular", "SpecularPower") if n not in names]
+if missing:
+    print("FAIL: the display lacks", missing)
+    sys.exit(1)
+# The representation itself (builtin session): the composite's active one, ours.
+hexvolume = display.SMProxy.GetClientSideObject().GetActiveRepresentation()
+if not hexvolume.IsA("vtkHexahedralVolumeRepresentation"):
+    print("FAIL: the active representation is a", hexvolume.GetClassName())
+    sys.exit(1)
+if display.Shade != 0 or shade_state() != 0:
+    print("FAIL: Shade should default to off: property %r, volume property %r" % (display.Shade, shade_state()))
+    sys.exit(1)
+Render(view)  # noqa: F405
+unshaded = screenshot()
+display.Shade = 1
+display.Specular = 0.6
+display.SpecularPower = 20.0
+Render(view)  # noqa: F405
+shaded = screenshot()
+GLErrors.check(view, "the shaded render")
+volume_property = hexvolume.GetActor().GetProperty()
+print("Shade 1, Specular 0.6, SpecularPower 20 (display Ambient %g, Diffuse %g): HexVolumeShade %d; "
+      "volume property Shade %d, Ambient %g, Diffuse %g, Specular %g, SpecularPower %g"
+      % (display.Ambient, display.Diffuse, shade_state(), volume_property.GetShade(),
+         volume_property.GetAmbient(), volume_property.GetDiffuse(), volume_property.GetSpecular(),
+         volume_property.GetSpecularPower()))
+if not (shade_state() == 1 and volume_property.GetShade() == 1 and volume_property.GetSpecular() == 0.6
+        and volume_property.GetSpecularPower() == 20.0
+        and volume_property.GetAmbient() == display.Ambient and volume_property.GetDiffuse() == display.Diffuse):
+    print("FAIL: Shade and the display's Specular, SpecularPower, Ambient, Diffuse should reach the volume property")
+    sys.exit(1)
+# Measured 7.1/255 (llvmpipe, 128 x 128); the bound leaves a margin of more than 3x.
+SHADING_BOUND = 2.0
+shading_difference = float(abs(shaded[:, :3] - unshaded[:, :3]).mean())
+print("shaded against unshaded: mean absolute difference %.3f/255 per channel" % shading_difference)
+if not shading_difference > SHADING_BOUND:
+    print("FAIL: the shaded image should differ from the unshaded one by more than %g/255" % SHADING_BOUND)
+    sys.exit(1)
+display.Shade = 0
+Render(view)  # noqa: F405
+if shade_state() != 0:
+    print("FAIL: Shade 0 should turn shading off")
     sys.exit(1)
 print("OK")
