@@ -83,7 +83,7 @@ bool hexvolume::SupportsShading(const std::string& method)
 {
   if (IsReferenceMethod(method))
   {
-    return false;
+    return true;
   }
   if (IsVtkMethod(method))
   {

@@ -430,15 +430,11 @@ void CheckShading(const Options& o)
   if (!hexvolume::SupportsShading(o.Method))
   {
     throw InputError("shading is not supported by method " + o.Method +
-      "; use the hexahedral methods (quadrature, adaptive) or vtk-gpu-resampled");
+      "; use the hexahedral methods (quadrature, adaptive), reference or vtk-gpu-resampled");
   }
   if (o.BlendMode != "composite" && o.BlendMode != "isosurface")
   {
     throw InputError("--shade needs --blend-mode composite or isosurface (the blend mode is " + o.BlendMode + ")");
-  }
-  if (o.CompareReference)
-  {
-    throw InputError("shading is not supported by method reference, which --compare-reference renders");
   }
 }
 

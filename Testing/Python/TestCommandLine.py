@@ -6,10 +6,11 @@ names the first bad argument. Blend modes: a bad --blend-mode, isosurface withou
 --iso-values and a method that renders composite only are such bad input; the blend
 mode (and its iso-values or average range) is in the JSON; the reference renders the
 modes too (maximum: close to the quadrature method's). Shading: --shade with a method that
-cannot shade (tetrahedral, regular, VTK's unstructured mappers, the reference), a blend
+cannot shade (tetrahedral, regular, VTK's unstructured mappers), a blend
 mode it does not apply in, a lighting coefficient without --shade or out of range are bad
 input; "shade" (and the coefficients, VTK's defaults unless given) is in the JSON; the
-quadrature method's shaded image differs from its unshaded one."""
+quadrature method's shaded image differs from its unshaded one and is within 1/255 RMSE
+of the reference's."""
 import json
 import os
 import subprocess
@@ -28,6 +29,7 @@ out = os.environ.get("HEXVOLUME_TEST_OUTPUT_DIR", ".")
 # image, what a reference still rendering composite would give). Bounds with margins.
 SHADE_BOUND = 3.0
 MAXIMUM_RMSE_BOUND = 1.0
+SHADED_RMSE_BOUND = 1.0  # the shaded images' RMSE against the reference (test: 1/255)
 
 
 def fail(message):
@@ -140,10 +142,8 @@ cases = [
                                                   "--blend-mode", "isosurface", "--iso-values", "0.5"]),
     ("shade of a tetrahedral method", ["--method", "tet5", "--shade"]),
     ("shade of a regular method", ["--method", "regular-preint", "--shade"]),
-    ("shade of the reference", ["--method", "reference", "--shade"]),
     ("shade of VTK's Bunyk mapper", ["--method", "vtk-bunyk", "--shade"]),
     ("shade in maximum blend mode", ["--shade", "--blend-mode", "maximum"]),
-    ("shade with --compare-reference", ["--shade", "--compare-reference"]),
     ("ambient without shade", ["--ambient", "0.3"]),
     ("specular power without shade", ["--specular-power", "20"]),
     ("bad diffuse", ["--shade", "--diffuse", "1.5"]),
@@ -170,10 +170,9 @@ messages = [(["--blend-mode", "brightest"], "unknown blend mode 'brightest'"),
             (["--method", "tet6", "--blend-mode", "maximum"],
              "blend mode maximum is not supported by method tet6; use the hexahedral methods"),
             (["--ambient", "0.3"], "--ambient needs --shade"),
-            (["--shade", "--blend-mode", "additive"], "--shade needs --blend-mode composite or isosurface"),
-            (["--shade", "--compare-reference"], "shading is not supported by method reference")]
+            (["--shade", "--blend-mode", "additive"], "--shade needs --blend-mode composite or isosurface")]
 messages += [(["--method", m, "--shade"], "shading is not supported by method %s" % m)
-             for m in ("tet5", "tet6", "regular-post", "regular-preint", "reference",
+             for m in ("tet5", "tet6", "regular-post", "regular-preint",
                        "vtk-projected-tetrahedra", "vtk-bunyk", "vtk-zsweep")]
 for args, words in messages:
     rc, _, stderr = run(*args, "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
@@ -244,6 +243,16 @@ shade_difference = float(numpy.abs(shots["shaded"] - shots["unshaded"]).mean())
 print("quadrature --shade against unshaded: mean absolute difference %.3f/255 per channel" % shade_difference)
 if not shade_difference > SHADE_BOUND:
     fail("--shade should change the image by more than %g/255 on average, got %.3f" % (SHADE_BOUND, shade_difference))
+
+# The reference shades as the quadrature method does (the headlight of both).
+rc, stdout, stderr = run("--method", "quadrature", "--shade", "--size", "64x64", "--frames", "1",
+                         "--compare-reference", "--json", "--output", os.path.join(out, "cli-shaded.png"))
+if rc != 0:
+    fail("quadrature --shade --compare-reference: exit %d: %s" % (rc, stderr))
+shaded_rmse = json.loads(stdout)["rmse"]
+print("quadrature --shade: RMSE %.3f/255 against the reference shaded" % shaded_rmse)
+if not shaded_rmse < SHADED_RMSE_BOUND:
+    fail("shaded: quadrature and reference differ by RMSE %.3f/255" % shaded_rmse)
 
 # The reference renders the blend modes: maximum, as the quadrature method's, close to it.
 rc, stdout, stderr = run("--method", "quadrature", "--blend-mode", "maximum", "--size", "64x64", "--frames", "1",
