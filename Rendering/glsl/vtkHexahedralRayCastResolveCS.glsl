@@ -258,7 +258,9 @@ struct Ray
   float TCurrent;   // how far the ray has been integrated
   float TFirst;     // t of the first crossing (LOCATE: candidates within tolerance of it)
   PieceResult Acc;  // composite and isosurface blending
-  vec3 Blend;       // the other blend modes' state (BlendSegment)
+#if HV_BLEND_MODE != HV_BLEND_COMPOSITE
+  vec3 Blend;       // the other blend modes' state (BlendSegment); composite carries none
+#endif
 };
 
 // RayState layout (std430, kRayStateVectors vec4 per ray).
@@ -283,7 +285,9 @@ Ray LoadRay(uint index)
   r.Cell = ids.x;
   r.LastNode = ids.y;
   r.LastT = l.x;
+#if HV_BLEND_MODE != HV_BLEND_COMPOSITE
   r.Blend = l.yzw;
+#endif
   r.Phase = ids.z & 7u;
   r.EntryFace = int((ids.z >> 3) & 7u) - 1;
   r.Stalled = int(ids.z >> 8);
@@ -299,7 +303,11 @@ void StoreRay(uint index, Ray r)
   RayState[base + 2u] = vec4(r.EntryUV, r.TCurrent, r.TFirst);
   uint phaseFaceStalled = r.Phase | (uint(r.EntryFace + 1) << 3) | (uint(r.Stalled) << 8);
   RayState[base + 3u] = uintBitsToFloat(uvec4(r.Cell, r.LastNode, phaseFaceStalled, r.Steps));
+#if HV_BLEND_MODE != HV_BLEND_COMPOSITE
   RayState[base + 4u] = vec4(r.LastT, r.Blend);
+#else
+  RayState[base + 4u] = vec4(r.LastT, 0.0, 0.0, 0.0);
+#endif
 }
 
 // Blend modes (docs/blend-modes.md): what a segment of the field (the cubic c over the
@@ -690,7 +698,9 @@ Ray BeginRay(uint head)
 {
   Ray r;
   r.Acc = EmptyPiece();
+#if HV_BLEND_MODE != HV_BLEND_COMPOSITE
   r.Blend = vec3(0.0);
+#endif
   ForgetCrossings(r);
   r.TCurrent = 0.0;
   r.TFirst = 0.0;

@@ -82,16 +82,18 @@ def main():
         composite = times.get((name, method, "this", "composite"))
         median = statistics.median(values)
         rows.append({"dataset": name, "method": method, "build": build, "variant": variant, "rounds": len(values),
-                     "median_frame_s": median,
+                     "median_frame_s": median, "min_frame_s": min(values), "max_frame_s": max(values),
                      "ratio_to_composite": median / statistics.median(composite) if composite else None})
     with open(os.path.join(args.output, "results.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         writer.writeheader()
         writer.writerows(rows)
-    print("%-9s %-10s %-8s %-18s %10s %8s" % ("dataset", "method", "build", "variant", "median s", "ratio"))
+    print("%-9s %-10s %-8s %-18s %10s %17s %8s" % ("dataset", "method", "build", "variant", "median s",
+                                                  "rounds' range", "ratio"))
     for r in rows:
-        print("%-9s %-10s %-8s %-18s %10.4f %8.3f" % (r["dataset"], r["method"], r["build"], r["variant"],
-                                                     r["median_frame_s"], r["ratio_to_composite"] or 0.0))
+        print("%-9s %-10s %-8s %-18s %10.4f %8.4f-%8.4f %8.3f" % (
+            r["dataset"], r["method"], r["build"], r["variant"], r["median_frame_s"], r["min_frame_s"],
+            r["max_frame_s"], r["ratio_to_composite"] or 0.0))
     for key, error in failures.items():
         print("FAILED", key, error, file=sys.stderr)
     return 1 if failures else 0
