@@ -488,7 +488,16 @@ int TestHexahedraToTetrahedraRandom(int, char*[])
   sabotaged->Crash = 5;
   sabotaged->Fail = 17;
   sabotaged->Hang = 29;
-  sabotaged->SetTetGenCellTimeout(0.5);
+  // AddressSanitizer's processes start and run several times slower: an honest cell
+  // after a restarted process took over 0.5 s there (2 runs in 3, 2 loaded cores).
+#if defined(__SANITIZE_ADDRESS__)
+  const double cellTimeout = 2.0;
+  const char* const tookTooLong = "29 (took more than 2 s";
+#else
+  const double cellTimeout = 0.5;
+  const char* const tookTooLong = "29 (took more than 0.5 s";
+#endif
+  sabotaged->SetTetGenCellTimeout(cellTimeout);
   vtkNew<Warnings> sabotageWarnings;
   sabotaged->AddObserver(vtkCommand::WarningEvent, sabotageWarnings);
   sabotaged->SetInputData(some);
@@ -539,7 +548,7 @@ int TestHexahedraToTetrahedraRandom(int, char*[])
   const std::string failure = sabotageWarnings->Find("were not tetrahedralised by TetGen");
   HV_CHECK(failure.find("5 (its process was killed by signal 6") != std::string::npos &&
       failure.find("17 (TetGen failed (code 7))") != std::string::npos &&
-      failure.find("29 (took more than 0.5 s") != std::string::npos,
+      failure.find(tookTooLong) != std::string::npos,
     "the warning does not name the three cells and why: " << failure);
   HV_CHECK(NoChildProcesses(), "a TetGen process is left behind");
   return EXIT_SUCCESS;
