@@ -209,7 +209,7 @@ def check(rc, stderr):
     if rc is None or rc == "report":
         return stderr
     if rc < 0:
-        return "killed by signal %d" % -rc
+        return "killed by signal %d, stderr ending %r" % (-rc, lines[-6:])
     if rc not in (0, 2):
         return "exit status %d: %r" % (rc, lines[-3:])
     if any("OpenGL error" in l for l in lines):
@@ -257,7 +257,11 @@ try:
             if problem:
                 os.makedirs(failures_dir, exist_ok=True)
                 shutil.copy(path, failures_dir)
-                failures.append("%s (%s): %s" % (os.path.basename(path), what, problem))
+                # Once more, alone: whether the mutant does it every time (a SIGABRT of the
+                # CLI on disk_out_ref-015.vtu was seen once on a loaded machine and not in
+                # 90 runs after it).
+                again = check(*run(path, path + ".again.png")[:2]) or "fine"
+                failures.append("%s (%s): %s; run again: %s" % (os.path.basename(path), what, problem, again))
                 continue
             outcomes[rc] += 1
             crashed_readers += "the reader crashed" in stderr
