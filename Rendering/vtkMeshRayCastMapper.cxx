@@ -375,7 +375,8 @@ bool vtkMeshRayCastMapper::RendersBlendMode(int mode, std::string& why) const
     return true;
   }
   why = "Blend mode " + std::to_string(mode) + " is not supported by " + this->GetClassName() +
-    ", which renders composite only; nothing is drawn.";
+    ", which renders composite only; nothing is drawn (vtkHexahedralRayCastMapper, or vtkHexVolumeMapper's "
+    "hexahedral methods, render the others).";
   return false;
 }
 

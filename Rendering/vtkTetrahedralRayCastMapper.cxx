@@ -2,7 +2,6 @@
 
 #include "vtkControlPointTable.h"
 #include "vtkDataArray.h"
-#include "vtkHexVolumeMapper.h" // For the blend modes' names
 #include "vtkHexVolumeRayCastPasses.h"
 #include "vtkHexahedralMesh.h"
 #include "vtkLinearizedTransferFunction.h"
@@ -12,7 +11,6 @@
 #include "vtkShaderProgram.h"
 #include "vtkTetrahedralMesh.h"
 #include "vtkUnstructuredGrid.h"
-#include "vtkVolumeMapper.h" // For the blend modes
 #include "vtk_glew.h"
 
 #include "vtkHexahedralRayCastResolveVS.h"
@@ -71,19 +69,6 @@ double vtkTetrahedralRayCastMapper::GetUploadedBytesPerOriginalCell() const
 const double* vtkTetrahedralRayCastMapper::GetMeshCenter() const
 {
   return this->Impl->Mesh->GetCenter();
-}
-
-bool vtkTetrahedralRayCastMapper::RendersBlendMode(int mode, std::string& why) const
-{
-  if (mode == vtkVolumeMapper::COMPOSITE_BLEND)
-  {
-    return true;
-  }
-  const char* name = vtkHexVolumeMapper::GetBlendModeName(mode);
-  why = "Blend mode " + (name ? "'" + std::string(name) + "' (" + std::to_string(mode) + ")" : std::to_string(mode)) +
-    " is not supported by vtkTetrahedralRayCastMapper, which renders composite only; use "
-    "vtkHexahedralRayCastMapper (vtkHexVolumeMapper's hexahedral methods).";
-  return false;
 }
 
 unsigned int vtkTetrahedralRayCastMapper::GetBoundaryMode() const

@@ -57,8 +57,6 @@ protected:
   unsigned int GetBoundaryMode() const override;
   long long GetNumberOfBoundaryVertices() const override;
   const double* GetMeshCenter() const override;
-  /// COMPOSITE_BLEND only (the other blend modes are the hexahedral mapper's).
-  bool RendersBlendMode(int mode, std::string& why) const override;
 
   class Internals;
   std::unique_ptr<Internals> Impl;

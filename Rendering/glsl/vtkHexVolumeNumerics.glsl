@@ -572,7 +572,8 @@ vec3 ShadedKappa(vec3 kappa, float lambda)
 {
 #ifdef HV_SHADE
   vec3 p = clamp(Shading.P0 + lambda * Shading.DP, vec3(0.0), vec3(1.0));
-  vec3 position = (ModelToWorld * vec4(Shading.X0 + lambda * Shading.DX, 1.0)).xyz;
+  // The sample's world point: only positional lights use it, never the headlight path.
+  vec3 position = Headlight != 0 ? vec3(0.0) : (ModelToWorld * vec4(Shading.X0 + lambda * Shading.DX, 1.0)).xyz;
   return ShadeColor(kappa, FieldNormal(Shading.A, Shading.AX, p), Shading.Ray, position);
 #else
   return kappa;
