@@ -127,6 +127,7 @@ bool vtkMeshRayCastMapper::UploadMeshArray(
   {
     return true;
   }
+  this->LastMeshRefused = true;
   vtkErrorMacro(<< error);
   return false;
 }
@@ -238,6 +239,7 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
   {
     b.GeometryValid = b.ScalarsValid = false;
     b.Grid = nullptr;
+    this->LastMeshRefused = false;
     if (!this->UploadGeometry(grid))
     {
       return false;
@@ -264,6 +266,7 @@ bool vtkMeshRayCastMapper::PrepareFrame(vtkRenderer* ren, vtkVolume* vol)
     b.Component != this->ScalarComponent)
   {
     b.ScalarsValid = false;
+    this->LastMeshRefused = false;
     if (this->ScalarComponent >= array->GetNumberOfComponents())
     {
       vtkErrorMacro("Component " << this->ScalarComponent << " of a " << array->GetNumberOfComponents()
@@ -468,6 +471,7 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << " per cell)\n";
   os << indent << "NumberOfStorageBlocks: " << this->NumberOfStorageBlocks << " (largest "
      << this->LargestStorageBlock << " bytes)\n";
+  os << indent << "LastMeshRefused: " << this->LastMeshRefused << "\n";
   os << indent << "GeometryUploadCount: " << this->GeometryUploadCount << "\n";
   os << indent << "ScalarUploadCount: " << this->ScalarUploadCount << "\n";
   os << indent << "TransferFunctionUploadCount: " << this->TransferFunctionUploadCount << "\n";

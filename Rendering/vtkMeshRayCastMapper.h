@@ -165,6 +165,13 @@ public:
   /// MaximumBufferSize), and the size of the largest, in bytes.
   vtkGetMacro(NumberOfStorageBlocks, int);
   vtkGetMacro(LargestStorageBlock, vtkIdType);
+  /**
+   * Whether the last upload refused the mesh as larger than this GPU (or
+   * MaximumBufferSize) allows: more storage blocks or binding points than its stages
+   * have, a record larger than a block, or more memory than it has (the error says
+   * which). The input's size, not a fault of the renderer: hexvolume-render exits 2 for it.
+   */
+  vtkGetMacro(LastMeshRefused, bool);
   /// Cells in the uploaded mesh (hexahedra, or tetrahedra).
   vtkGetMacro(NumberOfCells, vtkIdType);
   /// UploadedBytes per cell.
@@ -332,6 +339,7 @@ protected:
   vtkIdType UploadedBytes = 0;
   int NumberOfStorageBlocks = 0;
   vtkIdType LargestStorageBlock = 0;
+  bool LastMeshRefused = false;
   vtkIdType NumberOfCells = 0;
   vtkIdType LastNumberOfCrossings = 0;
   vtkIdType LastNumberOfLostRays = 0;

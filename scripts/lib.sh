@@ -87,7 +87,10 @@ hexvolume_build_sanitized() {
 }
 
 # Run a command with a private Xvfb server (Mesa llvmpipe renders there), so that
-# tests see the same X visual on every machine.
+# tests see the same X visual on every machine. -noreset: by default the server resets
+# each time its last client leaves, and a client connecting meanwhile is refused (VTK
+# 9.2's window then aborts the process); the tests start and end hundreds of clients
+# (600 short-lived connections two at a time: 3 refused with resets, none without).
 hexvolume_with_display() {
-  xvfb-run -a -s "-screen 0 1280x1024x24" "$@"
+  xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" "$@"
 }

@@ -322,6 +322,8 @@ vtkSmartPointer<vtkUnstructuredGrid> hexvolume::ReadInChildProcess(const std::st
   if (child == 0)
   {
     close(fds[0]);
+    // A reader's abort is the parent's one line ("the reader crashed"), not the child's.
+    hexvolume::ResetAbortReport();
 #ifdef __linux__
     // A parent killed (a timeout, ^C) takes the reader with it.
     prctl(PR_SET_PDEATHSIG, SIGKILL);

@@ -3,7 +3,12 @@
 #include "vtkObjectFactory.h"
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstring>
 #include <iostream>
+
+#include <unistd.h>
 
 namespace
 {
@@ -76,6 +81,47 @@ void hexvolume::PrintLine(const std::string& text)
   std::cerr << "hexvolume-render: " << Printable(text) << "\n";
 }
 
+namespace
+{
+// The line an abort prints, formatted when the error is recorded: a signal handler may
+// only write() what is ready. Two buffers, so that the handler never sees one half made.
+char AbortLines[2][1024];
+std::atomic<int> AbortLine{ -1 };
+
+void PrepareAbortLine(const std::string& error)
+{
+  const int next = AbortLine.load() == 0 ? 1 : 0;
+  const std::string line = "hexvolume-render: " + Printable(error) + " (then aborted)\n";
+  const std::size_t n = std::min(line.size(), sizeof(AbortLines[next]) - 1);
+  std::memcpy(AbortLines[next], line.data(), n);
+  AbortLines[next][n] = '\0';
+  AbortLines[next][n - 1] = '\n';
+  AbortLine.store(next);
+}
+
+extern "C" void PrintAbortLine(int signal)
+{
+  const int line = AbortLine.load();
+  if (line >= 0)
+  {
+    const ssize_t ignored = write(STDERR_FILENO, AbortLines[line], std::strlen(AbortLines[line]));
+    (void)ignored;
+  }
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+}
+
+void hexvolume::ReportLastErrorOnAbort()
+{
+  std::signal(SIGABRT, PrintAbortLine);
+}
+
+void hexvolume::ResetAbortReport()
+{
+  std::signal(SIGABRT, SIG_DFL);
+}
+
 vtkStandardNewMacro(vtkHexVolumeRenderOutputWindow);
 
 void vtkHexVolumeRenderOutputWindow::DisplayText(const char* text)
@@ -85,6 +131,7 @@ void vtkHexVolumeRenderOutputWindow::DisplayText(const char* text)
   {
     case MESSAGE_TYPE_ERROR:
       this->Messages.push_back({ Kind::Error, OneLine(text) });
+      PrepareAbortLine(this->Messages.back().Text);
       break;
     case MESSAGE_TYPE_WARNING:
     case MESSAGE_TYPE_GENERIC_WARNING:

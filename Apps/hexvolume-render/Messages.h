@@ -38,6 +38,16 @@ public:
 
 /// "hexvolume-render: TEXT" on stderr.
 void PrintLine(const std::string& text);
+
+/**
+ * Until the process ends, an abort() prints the last error VTK reported, as the one
+ * line, before the signal ends the process: some of VTK's code reports an error and
+ * aborts (vtkXOpenGLRenderWindow when it cannot connect to the X server), and the
+ * output window only records it. ResetAbortReport() in a child process that is not to
+ * print it.
+ */
+void ReportLastErrorOnAbort();
+void ResetAbortReport();
 }
 
 /**

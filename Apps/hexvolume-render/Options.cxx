@@ -214,6 +214,17 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
           throw InputError("--error-tolerance must be in 0..0.1");
         }
       } },
+    { "--maximum-buffer-size", nullptr, "BYTES",
+      "largest GPU buffer a mesh method makes (the mapper's MaximumBufferSize): a larger\n"
+      "mesh array is split over several storage blocks (default 0: OpenGL's limit)",
+      [&o](Value a, Value v) {
+        const double bytes = hexvolume::ParseNumber(a, v);
+        if (!(bytes >= 0.0 && bytes <= 1.0e18) || bytes != std::floor(bytes))
+        {
+          throw InputError("--maximum-buffer-size must be a whole number of bytes, 0 or more");
+        }
+        o.MaximumBufferSize = static_cast<long long>(bytes);
+      } },
     { "--blend-mode", nullptr, "MODE", BlendModeHelp(),
       [&o](Value, Value v) {
         if (vtkHexVolumeMapper::GetBlendModeFromName(v.c_str()) < 0)

@@ -17,6 +17,7 @@ struct Options
   std::string Method = "quadrature";
   int Order = 4;
   double ErrorTolerance = 0.0;
+  long long MaximumBufferSize = 0; // 0: the GL limit
   std::string BlendMode = "composite"; // a vtkHexVolumeMapper::GetBlendModeName()
   std::vector<double> IsoValues;       // --iso-values (isosurface)
   bool HasAverageRange = false;        // --average-range given (average); else all scalars

@@ -6,6 +6,7 @@
 #include "Scene.h"
 
 #include "VtkMappers.h"
+#include "WindowDisplay.h"
 
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
@@ -69,6 +70,7 @@ vtkSmartPointer<vtkHexVolumeMapper> MakeHexVolumeMapper(const Scene& scene, cons
   mapper->SetMethod(vtkHexVolumeMapper::GetMethodFromName(o.Method.c_str()));
   mapper->SetQuadratureOrder(o.Order);
   mapper->SetErrorTolerance(o.ErrorTolerance);
+  mapper->SetMaximumBufferSize(static_cast<vtkIdType>(o.MaximumBufferSize));
   mapper->SetBlendMode(vtkHexVolumeMapper::GetBlendModeFromName(o.BlendMode.c_str()));
   if (o.HasAverageRange)
   {
@@ -269,6 +271,7 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
   window->SetMultiSamples(0);
   window->SetSize(o.Width, o.Height);
   window->AddRenderer(renderer);
+  const hexvolume::WindowDisplay display(window);
 
   RenderResult result;
   double start = vtkTimerLog::GetUniversalTime();
@@ -276,6 +279,8 @@ RenderResult RenderMapper(const Scene& scene, const Options& o, vtkHexVolumeRend
   result.FirstFrame = vtkTimerLog::GetUniversalTime() - start;
   if (messages->HasError())
   {
+    vtkMeshRayCastMapper* mesh = ours ? vtkMeshRayCastMapper::SafeDownCast(ours->GetActiveMapper()) : nullptr;
+    result.MeshRefused = mesh && mesh->GetLastMeshRefused();
     return result;
   }
   result.Frame = GrabFrame(window);
@@ -342,8 +347,9 @@ hexvolume::RenderResult hexvolume::Render(
   }
   const std::string line = "rendering failed: " + (error.empty() ? std::string("no image") : error);
   // Asked only now, so that a good input costs nothing more: bad data (no
-  // hexahedron, an array of the wrong size) is an input error, anything else a failure.
-  if (!IsRenderable(scene))
+  // hexahedron, an array of the wrong size) or a mesh larger than this GPU takes is an
+  // input error, anything else a failure.
+  if (result.MeshRefused || !IsRenderable(scene))
   {
     throw InputError(line);
   }

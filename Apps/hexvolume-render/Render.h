@@ -50,6 +50,7 @@ struct RenderResult
   ProfileResult Profile;       // --profile
   int ImageSampleDistance = 1; // of the last timed frame (mesh methods; 1 otherwise)
   std::string GLErrors;        // OpenGL errors after the frames, named; "" if none
+  bool MeshRefused = false;    // the mesh mapper refused the mesh as too large for the GPU
 };
 
 /**

@@ -19,6 +19,7 @@ int main(int argc, char* argv[])
 {
   vtkNew<vtkHexVolumeRenderOutputWindow> messages;
   vtkOutputWindow::SetInstance(messages);
+  hexvolume::ReportLastErrorOnAbort();
   // VTK's logger would print every error again, in several lines.
   vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
   try

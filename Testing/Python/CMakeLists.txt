@@ -18,9 +18,9 @@ endforeach ()
 add_test(NAME "HexVolume::Python::TestReaderFuzz"
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestReaderFuzz.py")
 set_tests_properties("HexVolume::Python::TestReaderFuzz" PROPERTIES
-  ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=60" LABELS "HexVolume;python;window" TIMEOUT 600)
+  ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=200" LABELS "HexVolume;python;window" TIMEOUT 1200)
 # In the sanitized tree (scripts/test --sanitize runs the tests labelled cxx and not
-# window), the same mutants' first third with the CPU reference method: what runs is
+# window), the same mutants with the CPU reference method: what runs is
 # the CLI's C++ (the readers, our checks, the mesh), which needs no window. A signal
 # lets the child die as it would unsanitized (handle_segv=0: a reader's crash is an
 # outcome the CLI handles); any report the sanitizers write is a failure.
@@ -28,7 +28,7 @@ if (CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
   add_test(NAME "HexVolume::ReaderFuzzSanitized"
     COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestReaderFuzz.py")
   set_tests_properties("HexVolume::ReaderFuzzSanitized" PROPERTIES
-    ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=20;HEXVOLUME_FUZZ_METHOD=reference;HEXVOLUME_FUZZ_SANITIZER_LOGS=1"
+    ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=200;HEXVOLUME_FUZZ_METHOD=reference;HEXVOLUME_FUZZ_SANITIZER_LOGS=1"
     LABELS "HexVolume;cxx" TIMEOUT 900)
 endif ()
 

@@ -115,6 +115,28 @@ rc, _, stderr = run("--method", "reference", "--profile", "--size", "16x16", "--
 if rc != 2 or "--profile" not in stderr:
     fail("--profile with the reference method: exit %d, %r" % (rc, stderr))
 
+# A mesh larger than the GPU takes is the input's size, not a renderer failure: exit 2
+# with the mapper's one line (too many storage blocks, a record larger than a block),
+# for a hexahedral and a tetrahedral method; and the same mesh split over a few blocks
+# renders the image of one block per array.
+for method, size, words in (("quadrature", 256, "storage blocks"), ("tet5", 1024, "storage blocks"),
+                            ("adaptive", 8, "records")):
+    rc, _, stderr = run("--method", method, "--maximum-buffer-size", str(size), "--size", "16x16",
+                        "--output", os.path.join(out, "cli-bad.png"))
+    lines = [l for l in stderr.splitlines() if l.strip()]
+    print("%s --maximum-buffer-size %d: exit %d, %r" % (method, size, rc, lines))
+    if rc != 2 or len(lines) != 1 or words not in lines[0]:
+        fail("%s --maximum-buffer-size %d: exit %d (want 2), %r" % (method, size, rc, lines))
+rc, _, stderr = run("--maximum-buffer-size", "-1", "--output", os.path.join(out, "cli-bad.png"))
+if rc != 2 or "--maximum-buffer-size" not in stderr:
+    fail("--maximum-buffer-size -1: exit %d, %r" % (rc, stderr))
+split_images = []
+for size in ("0", "65536"):
+    png = os.path.join(out, "cli-split-%s.png" % size)
+    rc, stdout, stderr = run("--maximum-buffer-size", size, "--size", "64x64", "--output", png)
+    if rc != 0:
+        fail("--maximum-buffer-size %s: exit %d: %s" % (size, rc, stderr))
+    split_images.append(png)
 # A real file with a named array.
 rc, stdout, stderr = run(os.path.join(data, "disk_out_ref", "disk_out_ref.ex2"), "--array", "Temp",
                          "--size", "32x32", "--output", os.path.join(out, "cli-disk.png"))
@@ -225,6 +247,13 @@ def read_png(path):
     reader.SetFileName(path)
     reader.Update()
     return vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars()).astype(float)
+
+
+# The built-in mesh at 64 KiB blocks (its cells over several) against one block per array.
+split = abs(read_png(split_images[0]) - read_png(split_images[1])).max()
+print("--maximum-buffer-size 65536 against 0: max %g/255" % split)
+if split != 0:
+    fail("--maximum-buffer-size 65536: max %g/255 from one block per array (want 0)" % split)
 
 
 # A real shaded render: the quadrature method with --shade against without, on the

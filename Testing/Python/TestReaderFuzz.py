@@ -35,7 +35,7 @@ import time
 exe = os.environ["HEXVOLUME_RENDER"]
 data = os.environ["HEXVOLUME_DATA_DIR"]
 out = os.environ.get("HEXVOLUME_TEST_OUTPUT_DIR", tempfile.gettempdir())
-per_file = int(os.environ.get("HEXVOLUME_FUZZ_MUTANTS", "60"))
+per_file = int(os.environ.get("HEXVOLUME_FUZZ_MUTANTS", "200"))
 method = os.environ.get("HEXVOLUME_FUZZ_METHOD", "quadrature")
 seed = int(os.environ.get("HEXVOLUME_FUZZ_SEED", "18"))
 sanitizer_logs = bool(os.environ.get("HEXVOLUME_FUZZ_SANITIZER_LOGS"))
@@ -257,9 +257,9 @@ try:
             if problem:
                 os.makedirs(failures_dir, exist_ok=True)
                 shutil.copy(path, failures_dir)
-                # Once more, alone: whether the mutant does it every time (a SIGABRT of the
-                # CLI on disk_out_ref-015.vtu was seen once on a loaded machine and not in
-                # 90 runs after it).
+                # Once more, alone: whether the mutant does it every time or the machine
+                # did (a SIGABRT of the CLI on a loaded machine was VTK aborting when the
+                # shared Xvfb refused a connection; the CLI now opens the display itself).
                 again = check(*run(path, path + ".again.png")[:2]) or "fine"
                 failures.append("%s (%s): %s; run again: %s" % (os.path.basename(path), what, problem, again))
                 continue
