@@ -9,6 +9,8 @@
  * ordered compositing with redistribution for pvserver/pvbatch under MPI), so the
  * usual colour map and opacity editors, ScalarOpacityUnitDistance and the colouring
  * array apply. Only the mapper differs: SetActiveVolumeMapper() keeps HexVolume's.
+ * With Use Data Partitions each rank keeps its piece, and reports its cell of
+ * ComputeOrderingBoxes for ParaView to order the ranks by.
  *
  * The method and its settings (the blend mode among them; the iso-values, Shade and the
  * lighting coefficients go to the volume property, as ParaView's image volume
@@ -21,11 +23,15 @@
 #define vtkHexahedralVolumeRepresentation_h
 
 #include "HexVolumeParaViewModule.h" // For export macro
+#include "vtkBoundingBox.h"          // For ComputeOrderingBoxes
 #include "vtkNew.h"                  // For the mapper
 #include "vtkSmartPointer.h"         // For the grid
 #include "vtkUnstructuredGridVolumeRepresentation.h"
 
+#include <vector> // For ComputeOrderingBoxes
+
 class vtkHexVolumeMapper;
+class vtkMatrix4x4;
 class vtkUnstructuredGrid;
 
 class HEXVOLUMEPARAVIEW_EXPORT vtkHexahedralVolumeRepresentation
@@ -97,6 +103,22 @@ public:
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
+#ifndef __VTK_WRAP__
+  /**
+   * The boxes ParaView is to order the ranks by when each keeps its piece (Use Data
+   * Partitions), one per rank from the pieces' boxes (world coordinates): the cells of
+   * an axis-aligned partition of the pieces' union, cut by planes through the space
+   * between pieces, so that each piece lies in its cell and cells touch where pieces
+   * face each other. ParaView orders two boxes only where they touch, so the pieces'
+   * own boxes leave pieces apart unordered (composited in rank order, from any view).
+   * Invalid boxes (empty pieces) stay invalid. Pieces whose boxes no plane parts (they
+   * overlap, or interlock) keep their own boxes, which no order may suit from every
+   * view: returns false.
+   */
+  static bool ComputeOrderingBoxes(
+    const std::vector<vtkBoundingBox>& pieces, std::vector<vtkBoundingBox>& cells);
+#endif
+
 protected:
   vtkHexahedralVolumeRepresentation();
   ~vtkHexahedralVolumeRepresentation() override;
@@ -105,9 +127,18 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   void UpdateMapperParameters() override;
 
+  /**
+   * With more than one rank: this rank's cell of ComputeOrderingBoxes over all ranks'
+   * pieces (uninitialized for an empty piece, as its bounds are), gathered from every
+   * rank. False on one rank.
+   */
+  bool ComputeOrderingBounds(vtkMatrix4x4* matrix, double bounds[6]);
+
   vtkNew<vtkHexVolumeMapper> HexVolumeMapper;
   vtkSmartPointer<vtkUnstructuredGrid> Grid;
   int UploadCounts[3] = { 0, 0, 0 };
+  // Overlapping pieces are reported once per update of the data, not at every render.
+  bool OverlapReported = false;
 
 private:
   vtkHexahedralVolumeRepresentation(const vtkHexahedralVolumeRepresentation&) = delete;

@@ -38,11 +38,20 @@ set_tests_properties("HexVolume::ParaView::TestHexahedralVolumeRepresentation" P
   ENVIRONMENT "PYTHONPATH=${HEXVOLUME_VTK_TREE}/lib/python3.11/site-packages;LD_LIBRARY_PATH=${HEXVOLUME_VTK_TREE}/lib;HEXVOLUME_DATA_DIR=${HEXVOLUME_DATA_DIR};HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR};LD_PRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
   LABELS "HexVolume;paraview;window" TIMEOUT 900)
 
+# The boxes the representation hands ParaView to order the ranks by with Use Data
+# Partitions, through ParaView's own ordering, without MPI.
+add_executable(TestHexahedralVolumeOrderingBoxes TestHexahedralVolumeOrderingBoxes.cxx)
+target_link_libraries(TestHexahedralVolumeOrderingBoxes PRIVATE
+  HexVolume::HexVolumeParaView ParaView::RemotingViews VTK::CommonDataModel VTK::RenderingCore)
+target_compile_options(TestHexahedralVolumeOrderingBoxes PRIVATE -Wall -Wextra)
+add_test(NAME "HexVolume::ParaView::TestHexahedralVolumeOrderingBoxes"
+  COMMAND TestHexahedralVolumeOrderingBoxes)
+set_tests_properties("HexVolume::ParaView::TestHexahedralVolumeOrderingBoxes" PROPERTIES
+  LABELS "HexVolume;paraview" TIMEOUT 300)
+
 # Four MPI ranks against one, with a rank whose piece is empty and one whose piece has no
-# hexahedra: redistributed (ParaView's default) and kept as made (Use Data Partitions).
-# The second misses 0.5/255 RMSE (0.61/255, up to 9/255 where slabs of different ranks
-# overlap on screen; the same with 3 ranks and no empty piece): disabled until the
-# compositing with data partitions is fixed (README, Known limitations).
+# hexahedra: redistributed (ParaView's default) and kept as made (Use Data Partitions,
+# the ranks ordered by the cells of TestHexahedralVolumeOrderingBoxes).
 find_program(HEXVOLUME_MPIEXEC NAMES mpiexec mpirun)
 if (HEXVOLUME_MPIEXEC)
   foreach (mode IN ITEMS redistributed partitions)
@@ -54,5 +63,4 @@ if (HEXVOLUME_MPIEXEC)
       ENVIRONMENT "HEXVOLUME_TEST_OUTPUT_DIR=${HEXVOLUME_TEST_OUTPUT_DIR};LD_PRELOAD=${HEXVOLUME_EXPAT_COMPAT}"
       LABELS "HexVolume;paraview;window" TIMEOUT 600)
   endforeach ()
-  set_tests_properties("HexVolume::ParaView::TestHexahedralVolumePieces-partitions" PROPERTIES DISABLED TRUE)
 endif ()

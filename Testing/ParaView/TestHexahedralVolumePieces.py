@@ -6,8 +6,9 @@ tetrahedra only; hexahedra) and hands four ranks the pieces [slab 0], [slab 1], 
 [slab 2]. pvbatch renders it serially and on 4 ranks (mpiexec -np 4), MODE:
   - redistributed (Use Data Partitions off, the default): ParaView redistributes the
     cells over the ranks before rendering;
-  - partitions (Use Data Partitions on): each rank keeps its piece (ordering from the
-    pieces' bounds), so one rank renders nothing and one only wedges and tetrahedra.
+  - partitions (Use Data Partitions on): each rank keeps its piece (the ranks ordered by
+    cells that partition the pieces' union, as the slabs are apart), so one rank renders
+    nothing and one only wedges and tetrahedra.
 The 4-rank image must match the serial one within 0.5/255 RMSE, and within 4/255 at
 every pixel (each rank's image and each composite step are rounded to 8 bits), with no
 error or warning from any rank, and each rank must have made the piece it was meant to."""
