@@ -22,6 +22,7 @@
 #include "vtkOutputWindow.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkXMLDataElement.h"
 #include "vtkXMLDataParser.h"
 #include "vtkXMLImageDataReader.h"
 #include "vtkXMLRectilinearGridReader.h"
@@ -139,7 +140,84 @@ public:
     return true;
   }
 
+  /**
+   * Whether every array the file declares could be held by a file of its size: its
+   * values (tuples of its piece times NumberOfComponents) times their size at most
+   * kMaximumExpansion times the file's bytes, compressed or not. A corrupt component
+   * count (3 made 2^31) otherwise keeps VTK's reader busy until the CPU budget of the
+   * CLI's reading process ends it, a minute later. After UpdateInformation.
+   */
+  bool ArraysFitFile(double fileBytes, std::string& why)
+  {
+    vtkXMLDataElement* root = this->XMLParser ? this->XMLParser->GetRootElement() : nullptr;
+    vtkXMLDataElement* data = root && root->GetNumberOfNestedElements() > 0 ? root->GetNestedElement(0) : nullptr;
+    if (!data)
+    {
+      return true; // the header did not parse: Update reports it
+    }
+    // Far beyond what zlib (about 1000:1), LZ4 or LZMA reach on real data.
+    constexpr double kMaximumExpansion = 65536.0;
+    const double limit = kMaximumExpansion * std::max(fileBytes, 1.0);
+    for (int p = 0; p < data->GetNumberOfNestedElements(); ++p)
+    {
+      vtkXMLDataElement* piece = data->GetNestedElement(p);
+      if (!piece->GetName() || std::string(piece->GetName()) != "Piece")
+      {
+        continue;
+      }
+      const double points = PieceCount(piece, true), cells = PieceCount(piece, false);
+      for (int g = 0; g < piece->GetNumberOfNestedElements(); ++g)
+      {
+        vtkXMLDataElement* group = piece->GetNestedElement(g);
+        const std::string groupName = group->GetName() ? group->GetName() : "";
+        const double tuples = groupName == "Points" || groupName == "PointData" ? points
+          : groupName == "Cells" || groupName == "CellData"                     ? cells
+                                                                                  : 1.0;
+        for (int a = 0; a < group->GetNumberOfNestedElements(); ++a)
+        {
+          vtkXMLDataElement* array = group->GetNestedElement(a);
+          int components = 1;
+          if (!array->GetAttribute("NumberOfComponents"))
+          {
+            continue;
+          }
+          const char* name = array->GetAttribute("Name");
+          if (!array->GetScalarAttribute("NumberOfComponents", components) || components < 1 ||
+            static_cast<double>(components) * std::max(tuples, 1.0) > limit)
+          {
+            why = (name ? "the array '" + std::string(name) + "'" : "the " + groupName + " array") + " of piece " +
+              std::to_string(p) + " declares " + array->GetAttribute("NumberOfComponents") +
+              " components, more than a file of its size can hold";
+            return false;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
 protected:
+  // Points (or cells) of a piece, from its Extent or its NumberOfPoints/NumberOfCells;
+  // 1 when it says neither.
+  static double PieceCount(vtkXMLDataElement* piece, bool points)
+  {
+    int e[6];
+    if (piece->GetVectorAttribute("Extent", 6, e) == 6)
+    {
+      double n = 1.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double span = static_cast<double>(e[2 * a + 1]) - e[2 * a];
+        n *= std::max(points ? span + 1.0 : span, 1.0);
+      }
+      return n;
+    }
+    vtkIdType n = 0;
+    return piece->GetScalarAttribute(points ? "NumberOfPoints" : "NumberOfCells", n) && n > 0
+      ? static_cast<double>(n)
+      : 1.0;
+  }
+
   void CreateXMLParser() override
   {
     if (this->XMLParser)
@@ -158,7 +236,8 @@ vtkSmartPointer<vtkAlgorithm> MakeXMLReader(const std::string& fileName, std::st
   reader.TakeReference(DeferralFreeReader<Reader>::New());
   reader->SetFileName(fileName.c_str());
   reader->UpdateInformation();
-  if (!reader->PiecesCoverWholeExtent(why))
+  if (!reader->PiecesCoverWholeExtent(why) ||
+    !reader->ArraysFitFile(static_cast<double>(vtksys::SystemTools::FileLength(fileName)), why))
   {
     return nullptr;
   }

@@ -39,7 +39,8 @@ per_file = int(os.environ.get("HEXVOLUME_FUZZ_MUTANTS", "200"))
 method = os.environ.get("HEXVOLUME_FUZZ_METHOD", "quadrature")
 seed = int(os.environ.get("HEXVOLUME_FUZZ_SEED", "18"))
 sanitizer_logs = bool(os.environ.get("HEXVOLUME_FUZZ_SANITIZER_LOGS"))
-run_timeout = 120
+# Past the reading process's CPU budget (a minute and a second per MB) on loaded cores.
+run_timeout = 300
 
 # (file, its share of the mutants): one per format; the uncompressed .vtu exposes
 # connectivity and offsets to byte edits, the compressed one its block headers.
