@@ -497,22 +497,28 @@ size_t vtkHexVolumeRayCastPasses::GetLargestMeshBlock() const
 
 void vtkHexVolumeRayCastPasses::ReleaseMeshArrays()
 {
-  for (MeshArray& a : this->MeshArrays)
+  for (int i = 0; i < kMaxMeshArrays; ++i)
   {
-    if (this->Context && !a.Buffers.empty())
-    {
-      glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
-    }
-    if (!a.Buffers.empty())
-    {
-      ++this->MeshLayoutVersion;
-    }
-    a = MeshArray();
+    this->ReleaseMeshArray(i);
   }
 }
 
+void vtkHexVolumeRayCastPasses::ReleaseMeshArray(int array)
+{
+  MeshArray& a = this->MeshArrays[array];
+  if (this->Context && !a.Buffers.empty())
+  {
+    glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
+  }
+  if (!a.Buffers.empty())
+  {
+    ++this->MeshLayoutVersion;
+  }
+  a = MeshArray();
+}
+
 bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, const void* data, size_t records,
-  size_t recordBytes, bool inResolve, long long cap, Stages stages, std::string& error)
+  size_t recordBytes, bool inResolve, bool inBoundary, long long cap, Stages stages, std::string& error)
 {
   const long long bytes = static_cast<long long>(records * recordBytes);
   long long limit = this->MaxStorageBlockSize;
@@ -538,8 +544,8 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
     perBlock = static_cast<size_t>(std::min<long long>(fit, 0x7fffffff));
     blocks = (records + perBlock - 1) / perBlock;
   }
-  // The blocks each pass would declare (the resolve those in it, the boundary pass
-  // all), and their binding points, against the stages' limits.
+  // The blocks each pass would declare (those of the arrays in it), and the binding
+  // points of all, against the stages' limits.
   MeshArray& a = this->MeshArrays[array];
   const int sharedResolve = stages.ComputeResolve ? kComputeResolveSharedBlocks : kFragmentStageSharedBlocks;
   const std::string shared = " shared ones it declares";
@@ -566,16 +572,17 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
   const char* passNames[] = { "resolve pass", "boundary pass", "passes" };
   for (const Limit& l : limits)
   {
-    if (l.Pass == 0 && !inResolve)
+    if ((l.Pass == 0 && !inResolve) || (l.Pass == 1 && !inBoundary))
     {
       continue;
     }
     long long needed = static_cast<long long>(blocks);
     for (int i = 0; i < kMaxMeshArrays; ++i)
     {
-      if (i != array && (l.Pass != 0 || this->MeshArrays[i].InResolve))
+      const MeshArray& other = this->MeshArrays[i];
+      if (i != array && (l.Pass == 2 || (l.Pass == 0 && other.InResolve) || (l.Pass == 1 && other.InBoundary)))
       {
-        needed += static_cast<long long>(this->MeshArrays[i].Buffers.size());
+        needed += static_cast<long long>(other.Buffers.size());
       }
     }
     if (needed > l.Budget)
@@ -613,6 +620,7 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
     a.RecordsPerBlock = perBlock;
   }
   a.InResolve = inResolve;
+  a.InBoundary = inBoundary;
   for (size_t k = 0; k < blocks; ++k)
   {
     const size_t first = k * perBlock;

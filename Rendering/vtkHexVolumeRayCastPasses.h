@@ -221,8 +221,9 @@ public:
   /**
    * Upload mesh array `array` (0 .. kMaxMeshArrays - 1): `records` records of
    * `recordBytes` bytes, a record being what a shader reads together (a point, a cell's
-   * ids). The boundary pass's shaders declare every mesh array, the resolve's those
-   * with `inResolve` (the others are left out of it with HV_RESOLVE_PASS). An array
+   * ids). The resolve's shaders declare the arrays with `inResolve`, the boundary
+   * pass's those with `inBoundary` (a mapper's shaders leave the others out, e.g. with
+   * HV_RESOLVE_PASS), and only those count against the pass's block limit. An array
    * within the storage-block limit (this OpenGL's GL_MAX_SHADER_STORAGE_BLOCK_SIZE,
    * and `cap` bytes when cap > 0) is one block, as before; a larger one is split into
    * blocks of as many whole records as fit, bound at consecutive binding points. The arrays' blocks are bound in the order of the
@@ -233,9 +234,12 @@ public:
    * need more binding points than the context has, or when the GPU cannot allocate them.
    */
   bool UploadMeshArray(int array, const char* name, const void* data, size_t records, size_t recordBytes,
-    bool inResolve, long long cap, Stages stages, std::string& error);
+    bool inResolve, bool inBoundary, long long cap, Stages stages, std::string& error);
   /// Release every mesh array (a mapper about to upload a new mesh).
   void ReleaseMeshArrays();
+  /// Release mesh array `array` only (one a mapper no longer needs: its blocks, and
+  /// the binding points after it, change).
+  void ReleaseMeshArray(int array);
   /// "#define HV_<name>_BINDING first binding, _BLOCKS block count, _RECORDS records
   /// per block (0 for a single block, so that the mesh size makes no new variant)".
   std::string MeshArrayDefinitions(int array, const char* name) const;
@@ -249,7 +253,7 @@ public:
   /// points and block sizes of the shaders, hence their variant.
   unsigned long GetMeshLayoutVersion() const { return this->MeshLayoutVersion; }
   /// Storage blocks the mesh arrays the resolve declares may take (`resolve`), or
-  /// those of the boundary pass (every mesh array).
+  /// those the boundary pass declares.
   int GetMeshBlockBudget(bool resolve, Stages stages) const;
 
   /// Upload `bytes` bytes to the storage buffer of a binding (any but the fragments
@@ -349,6 +353,7 @@ private:
     std::vector<size_t> BlockBytes;
     size_t RecordsPerBlock = 0; // 0: a single block
     bool InResolve = false;
+    bool InBoundary = false;
   };
 
   vtkWeakPointer<vtkOpenGLRenderWindow> Context;

@@ -118,12 +118,12 @@ double vtkMeshRayCastMapper::GetUploadedBytesPerCell() const
 }
 
 bool vtkMeshRayCastMapper::UploadMeshArray(
-  int array, const char* name, const void* data, size_t records, size_t recordBytes, bool inResolve)
+  int array, const char* name, const void* data, size_t records, size_t recordBytes, bool inResolve, bool inBoundary)
 {
   std::string error;
   const Passes::Stages stages{ !this->Base->Shaders.ResolveCS.empty(), !this->Base->Shaders.BoundaryGS.empty() };
   if (this->Base->GL.UploadMeshArray(
-        array, name, data, records, recordBytes, inResolve, this->MaximumBufferSize, stages, error))
+        array, name, data, records, recordBytes, inResolve, inBoundary, this->MaximumBufferSize, stages, error))
   {
     return true;
   }

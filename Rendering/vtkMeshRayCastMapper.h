@@ -293,14 +293,14 @@ protected:
   /**
    * Upload mesh array `array` of the subclass (0 .. vtkHexVolumeRayCastPasses::
    * kMaxMeshArrays - 1; `name` for messages): `records` records of `recordBytes`
-   * bytes, declared by the resolve's shader too when `inResolve` (see
-   * vtkHexVolumeRayCastPasses::UploadMeshArray), split over storage blocks as
+   * bytes, declared by the resolve's shaders when `inResolve` and by the boundary
+   * pass's when `inBoundary` (see vtkHexVolumeRayCastPasses::UploadMeshArray), split over storage blocks as
    * MaximumBufferSize and the GL limits ask. False,
    * after an error naming the sizes, when the mesh cannot be bound or held; then every
    * mesh array is released. Shaders find the array with MeshArrayDefinitions().
    */
-  bool UploadMeshArray(
-    int array, const char* name, const void* data, size_t records, size_t recordBytes, bool inResolve);
+  bool UploadMeshArray(int array, const char* name, const void* data, size_t records, size_t recordBytes,
+    bool inResolve, bool inBoundary = true);
   /// The HV_<name>_BINDING, _BLOCKS and _RECORDS definitions of a mesh array.
   std::string MeshArrayDefinitions(int array, const char* name) const;
   /// Changes when a mesh array's blocks change (new definitions, hence a new variant).

@@ -8,7 +8,6 @@
 #include "vtkPoints.h"
 #include "vtkUnstructuredGrid.h"
 
-#include <cstring>
 #include <set>
 
 namespace hvn = vtkHexVolumeNumerics;
@@ -22,7 +21,9 @@ struct FaceKey
   bool operator<(const FaceKey& o) const { return this->Ids != o.Ids ? this->Ids < o.Ids : this->TetFace < o.TetFace; }
 };
 
-// The three vertices of face f (the one opposite vertex f), in increasing order.
+// The three vertices of face f (the one opposite vertex f), in increasing order: with the
+// tetrahedron's point ids sorted, the face's canonical order (PrepareTetrahedron in
+// vtkTetrahedralRayCastCommon.glsl).
 void FaceVertices(int f, int v[3])
 {
   int n = 0;
@@ -68,7 +69,9 @@ bool vtkTetrahedralMesh::Build(vtkUnstructuredGrid* grid)
     return hvn::Vec3<double>(this->Points[3 * id], this->Points[3 * id + 1], this->Points[3 * id + 2]);
   };
 
-  // Tetrahedra, positively ordered; flat ones and other cells left out.
+  // Tetrahedra, their point ids sorted (the shaders' canonical face order, below); flat
+  // ones and other cells left out.
+  std::vector<unsigned char> negative; // of the sorted order
   vtkIdType skipped = 0, flat = 0;
   vtkIdType npts;
   const vtkIdType* pts;
@@ -88,12 +91,20 @@ bool vtkTetrahedralMesh::Build(vtkUnstructuredGrid* grid)
       ++flat;
       continue;
     }
-    if (det < 0)
+    // Sorting by swaps: each swap reverses the orientation, so the sorted order's
+    // follows from the input's without another (rounded) determinant.
+    bool reversed = det < 0;
+    for (int i = 1; i < 4; ++i)
     {
-      std::swap(t[1], t[2]);
+      for (int j = i; j > 0 && t[j - 1] > t[j]; --j)
+      {
+        std::swap(t[j - 1], t[j]);
+        reversed = !reversed;
+      }
     }
     this->Tets.push_back(t);
     this->CellIds.push_back(c);
+    negative.push_back(reversed ? 1 : 0);
   }
   if (skipped > 0)
   {
@@ -109,8 +120,18 @@ bool vtkTetrahedralMesh::Build(vtkUnstructuredGrid* grid)
     vtkErrorMacro("The input has no tetrahedron.");
     return false;
   }
+  if (grid->GetNumberOfPoints() > kMaxPoints || static_cast<vtkIdType>(this->Tets.size()) > kMaxTetrahedra)
+  {
+    vtkErrorMacro("Meshes of " << grid->GetNumberOfPoints() << " points and " << this->Tets.size()
+                               << " tetrahedra are not supported (at most " << kMaxPoints << " and "
+                               << kMaxTetrahedra << ").");
+    this->Tets.clear();
+    this->CellIds.clear();
+    return false;
+  }
 
-  // Faces and their neighbours, by sorting the faces' point ids.
+  // Faces and their neighbours, by sorting the faces' point ids (already increasing:
+  // the tetrahedron's are).
   const size_t numTets = this->Tets.size();
   std::vector<FaceKey> keys(4 * numTets);
   for (size_t t = 0; t < numTets; ++t)
@@ -124,12 +145,11 @@ bool vtkTetrahedralMesh::Build(vtkUnstructuredGrid* grid)
       {
         k.Ids[n] = this->Tets[t][v[n]];
       }
-      std::sort(k.Ids.begin(), k.Ids.end());
       k.TetFace = static_cast<vtkIdType>(4 * t + f);
     }
   }
   std::sort(keys.begin(), keys.end());
-  this->Neighbors.assign(4 * numTets, -1);
+  std::vector<int32_t> neighbors(4 * numTets, -1);
   for (size_t i = 0; i < keys.size();)
   {
     size_t j = i + 1;
@@ -139,44 +159,34 @@ bool vtkTetrahedralMesh::Build(vtkUnstructuredGrid* grid)
     }
     if (j - i == 2)
     {
-      this->Neighbors[keys[i].TetFace] = static_cast<int32_t>(keys[i + 1].TetFace);
-      this->Neighbors[keys[i + 1].TetFace] = static_cast<int32_t>(keys[i].TetFace);
+      neighbors[keys[i].TetFace] = static_cast<int32_t>(keys[i + 1].TetFace);
+      neighbors[keys[i + 1].TetFace] = static_cast<int32_t>(keys[i].TetFace);
     }
     i = j;
   }
 
-  // Face planes, outward; the boundary faces with their corners.
-  this->Planes.assign(16 * numTets, 0.0f);
+  // The records, and the boundary faces with their corners' ids.
+  this->Records.assign(kRecordWords * numTets, 0u);
   this->BoundaryFaces.clear();
   for (size_t t = 0; t < numTets; ++t)
   {
+    uint32_t* record = &this->Records[kRecordWords * t];
+    const uint32_t orientation = negative[t] ? kNegativeBit : 0u;
+    for (int k = 0; k < 4; ++k)
+    {
+      record[k] = static_cast<uint32_t>(this->Tets[t][k]) | orientation;
+    }
     for (int f = 0; f < 4; ++f)
     {
-      int v[3];
-      FaceVertices(f, v);
-      const hvn::Vec3<double> a = position(this->Tets[t][v[0]]), b = position(this->Tets[t][v[1]]),
-                              c = position(this->Tets[t][v[2]]), opposite = position(this->Tets[t][f]);
-      hvn::Vec3<double> normal = glm::cross(b - a, c - a);
-      if (glm::dot(normal, opposite - a) > 0)
+      record[4 + f] = static_cast<uint32_t>(neighbors[4 * t + f]);
+      if (neighbors[4 * t + f] < 0)
       {
-        normal = -normal;
-      }
-      float* plane = &this->Planes[16 * t + 4 * f];
-      plane[0] = static_cast<float>(normal.x);
-      plane[1] = static_cast<float>(normal.y);
-      plane[2] = static_cast<float>(normal.z);
-      plane[3] = static_cast<float>(-glm::dot(normal, a));
-      if (this->Neighbors[4 * t + f] < 0)
-      {
-        const uint32_t id = static_cast<uint32_t>(4 * t + f);
-        float idBits;
-        std::memcpy(&idBits, &id, sizeof(id));
-        this->BoundaryFaces.push_back(idBits);
-        for (const hvn::Vec3<double>& p : { a, b, c })
+        int v[3];
+        FaceVertices(f, v);
+        this->BoundaryFaces.push_back(static_cast<uint32_t>(4 * t + f));
+        for (int n = 0; n < 3; ++n)
         {
-          this->BoundaryFaces.push_back(static_cast<float>(p.x));
-          this->BoundaryFaces.push_back(static_cast<float>(p.y));
-          this->BoundaryFaces.push_back(static_cast<float>(p.z));
+          this->BoundaryFaces.push_back(record[v[n]]);
         }
       }
     }
@@ -194,23 +204,6 @@ bool vtkTetrahedralMesh::Build(vtkUnstructuredGrid* grid)
   }
   this->Modified();
   return true;
-}
-
-// s(x) = grad . x + c through the four vertex values.
-void vtkTetrahedralMesh::GradientForm(const std::array<vtkIdType, 4>& tet, const double s[4], double out[4]) const
-{
-  hvn::Vec3<double> x[4];
-  for (int k = 0; k < 4; ++k)
-  {
-    const double* p = &this->Points[3 * tet[k]];
-    x[k] = hvn::Vec3<double>(p[0], p[1], p[2]);
-  }
-  const hvn::Mat3<double> edges = glm::transpose(hvn::Mat3<double>(x[1] - x[0], x[2] - x[0], x[3] - x[0]));
-  const hvn::Vec3<double> gradient = glm::inverse(edges) * hvn::Vec3<double>(s[1] - s[0], s[2] - s[0], s[3] - s[0]);
-  out[0] = gradient.x;
-  out[1] = gradient.y;
-  out[2] = gradient.z;
-  out[3] = s[0] - glm::dot(gradient, x[0]);
 }
 
 void vtkTetrahedralMesh::PrintSelf(ostream& os, vtkIndent indent)

@@ -3,11 +3,13 @@
  * @brief   A tetrahedral unstructured grid prepared for ray casting (the comparison path).
  *
  * What vtkTetrahedralRayCastMapper walks, built once from a vtkUnstructuredGrid: the
- * tetrahedra kept (positively ordered; other cells and tetrahedra of zero volume are
- * skipped with one warning each), points in double relative to the mesh centre, the
- * face adjacency (faces matched by their sorted point ids), each face's outward plane
- * and the boundary faces. Scalars are separate (LinearField), so a new array does not
- * redo the topology. See docs/tetrahedral-path.md.
+ * tetrahedra kept (other cells and tetrahedra of zero volume are skipped with one
+ * warning each), each with its point ids in increasing order and its orientation, points
+ * in double relative to the mesh centre, the face adjacency (faces matched by their
+ * sorted point ids) and the boundary faces. No face plane is stored: the shaders compute
+ * each face's plane from its three corners in increasing id order, so the two
+ * tetrahedra sharing a face compute the same plane. Scalars are separate (Scalars), so a
+ * new array does not redo the topology. See docs/tetrahedral-path.md.
  */
 #ifndef vtkTetrahedralMesh_h
 #define vtkTetrahedralMesh_h
@@ -40,22 +42,36 @@ public:
   const double* GetCenter() const VTK_SIZEHINT(3) { return this->Center; }
 
 #ifndef __VTK_WRAP__
-  /// Per tetrahedron and face f (opposite vertex f): the outward plane n . x + w = 0.
-  const std::vector<float>& GetPlanes() const { return this->Planes; }
-  /// Per tetrahedron and face: (neighbour << 2) | neighbour's face, or -1 on the boundary.
-  const std::vector<int32_t>& GetNeighbors() const { return this->Neighbors; }
-  /// Per boundary face: (tetrahedron << 2) | face as float bits, then its three corners.
-  const std::vector<float>& GetBoundaryFaces() const { return this->BoundaryFaces; }
-  static constexpr int kBoundaryWords = 10;
+  /// Points relative to the centre, 3 doubles each.
+  const std::vector<double>& GetPoints() const { return this->Points; }
+  /**
+   * Per tetrahedron kRecordWords words: its 4 point ids in increasing order, then per
+   * face f (opposite vertex f) (neighbour << 2) | neighbour's face, or -1 (all bits) on
+   * the boundary. Each id carries the tetrahedron's orientation in kNegativeBit (set
+   * when its corners in that order are negatively oriented), so that a walk entering it
+   * knows it from the one id it reads.
+   */
+  const std::vector<uint32_t>& GetRecords() const { return this->Records; }
+  static constexpr int kRecordWords = 8;
+  /// Per boundary face kBoundaryWords words: (tetrahedron << 2) | face, then the face's
+  /// 3 point ids in increasing order, with the tetrahedron's kNegativeBit.
+  const std::vector<uint32_t>& GetBoundaryFaces() const { return this->BoundaryFaces; }
+  static constexpr int kBoundaryWords = 4;
+  static constexpr uint32_t kNegativeBit = 0x80000000u;
+  /// Meshes of at most this many points and tetrahedra (point ids below kNegativeBit,
+  /// neighbour words (tet << 2) | face in an int).
+  static constexpr vtkIdType kMaxPoints = vtkIdType(1) << 31;
+  static constexpr vtkIdType kMaxTetrahedra = vtkIdType(1) << 29;
 
   /**
-   * The linear field of each tetrahedron in gradient form, s(x) = g . x + c (x relative
-   * to the centre), 4 values (g, c) per tetrahedron, from point or cell scalars through
-   * `value(id)`; NaN for a tetrahedron with a non-finite value. `range` receives the
-   * range of the finite values used.
+   * The scalars the tetrahedra use, from point or cell scalars through `value(id)`: one
+   * per point (`cellScalars` false) or per tetrahedron, NaN where not finite. `range`
+   * receives the range of the values of the tetrahedra whose values are all finite
+   * (with point scalars, a tetrahedron with a non-finite corner is transparent, and its
+   * other corners count only through the other tetrahedra they belong to).
    */
   template <typename ValueFunction>
-  std::vector<double> LinearField(bool cellScalars, ValueFunction value, double range[2]) const;
+  std::vector<double> Scalars(bool cellScalars, ValueFunction value, double range[2]) const;
 #endif
 
 protected:
@@ -66,14 +82,11 @@ private:
   vtkTetrahedralMesh(const vtkTetrahedralMesh&) = delete;
   void operator=(const vtkTetrahedralMesh&) = delete;
 
-  void GradientForm(const std::array<vtkIdType, 4>& tet, const double s[4], double out[4]) const;
-
-  std::vector<std::array<vtkIdType, 4>> Tets;
-  std::vector<vtkIdType> CellIds; // input cell of each kept tetrahedron
+  std::vector<std::array<vtkIdType, 4>> Tets; // point ids in increasing order
+  std::vector<vtkIdType> CellIds;              // input cell of each kept tetrahedron
   std::vector<double> Points;
-  std::vector<float> Planes;
-  std::vector<int32_t> Neighbors;
-  std::vector<float> BoundaryFaces;
+  std::vector<uint32_t> Records;
+  std::vector<uint32_t> BoundaryFaces;
   double Center[3] = { 0, 0, 0 };
   vtkIdType NumberOfOriginalCells = 0;
 };
@@ -83,50 +96,56 @@ private:
 #include <limits> // For NaN
 
 template <typename ValueFunction>
-std::vector<double> vtkTetrahedralMesh::LinearField(bool cellScalars, ValueFunction value, double range[2]) const
+std::vector<double> vtkTetrahedralMesh::Scalars(bool cellScalars, ValueFunction value, double range[2]) const
 {
-  std::vector<double> field(4 * this->Tets.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> values(cellScalars ? this->Tets.size() : this->Points.size() / 3, nan);
   range[0] = std::numeric_limits<double>::infinity();
   range[1] = -range[0];
-  for (size_t t = 0; t < this->Tets.size(); ++t)
+  if (cellScalars)
   {
-    double* g = &field[4 * t];
-    double s[4];
-    bool finite = true;
-    for (int k = 0; k < 4; ++k)
+    for (size_t t = 0; t < this->Tets.size(); ++t)
     {
-      s[k] = value(cellScalars ? this->CellIds[t] : this->Tets[t][k]);
-      finite = finite && std::isfinite(s[k]);
-      if (cellScalars)
+      const double s = value(this->CellIds[t]);
+      if (std::isfinite(s))
       {
-        break;
+        values[t] = s;
+        range[0] = std::min(range[0], s);
+        range[1] = std::max(range[1], s);
       }
     }
-    if (!finite)
+  }
+  else
+  {
+    for (size_t t = 0; t < this->Tets.size(); ++t)
     {
-      g[0] = g[1] = g[2] = g[3] = nan;
-      continue;
+      double s[4];
+      bool finite = true;
+      for (int k = 0; k < 4; ++k)
+      {
+        s[k] = value(this->Tets[t][k]);
+        finite = finite && std::isfinite(s[k]);
+      }
+      for (int k = 0; k < 4; ++k)
+      {
+        if (std::isfinite(s[k]))
+        {
+          values[this->Tets[t][k]] = s[k];
+        }
+        if (finite)
+        {
+          range[0] = std::min(range[0], s[k]);
+          range[1] = std::max(range[1], s[k]);
+        }
+      }
     }
-    for (int k = 0; k < (cellScalars ? 1 : 4); ++k)
-    {
-      range[0] = std::min(range[0], s[k]);
-      range[1] = std::max(range[1], s[k]);
-    }
-    if (cellScalars)
-    {
-      g[0] = g[1] = g[2] = 0.0;
-      g[3] = s[0];
-      continue;
-    }
-    this->GradientForm(this->Tets[t], s, g);
   }
   if (!(range[0] <= range[1]))
   {
     range[0] = 0.0;
     range[1] = 1.0;
   }
-  return field;
+  return values;
 }
 #endif
 

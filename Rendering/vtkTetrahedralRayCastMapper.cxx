@@ -19,6 +19,7 @@
 #include "vtkTetrahedralRayCastCommon.h"
 #include "vtkTetrahedralRayCastResolveFS.h"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -27,13 +28,15 @@ using Passes = vtkHexVolumeRayCastPasses;
 namespace
 {
 // The mesh's arrays (vtkTetrahedralRayCastCommon.glsl), bound after the shared buffers
-// in this order, each in as many storage blocks as it needs.
+// in this order, each in as many storage blocks as it needs: the tetrahedra and the
+// boundary faces with the geometry, the points (with their scalars) and the cell
+// scalars (cell data only) with the scalars.
 enum MeshArray
 {
-  PlanesArray = 0,
-  NeighborsArray,
+  TetrahedraArray = 0,
   BoundaryArray,
-  FieldArray
+  PointsArray,
+  CellScalarsArray
 };
 
 std::string ExpandShader(const char* source)
@@ -47,6 +50,7 @@ class vtkTetrahedralRayCastMapper::Internals
 public:
   vtkNew<vtkTetrahedralMesh> Mesh;
   vtkNew<vtkControlPointTable> ControlPoints;
+  bool CellScalars = false; // the uploaded scalars are cell data (CellScalarsArray)
 };
 
 vtkStandardNewMacro(vtkTetrahedralRayCastMapper);
@@ -88,19 +92,19 @@ bool vtkTetrahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   {
     return false;
   }
-  // The field (4 floats per tetrahedron) goes up with the scalars. The previous mesh's
-  // arrays go first: they must not count against this one's binding budget.
-  const std::vector<float>& planes = mesh->GetPlanes();
-  const std::vector<int32_t>& neighbors = mesh->GetNeighbors();
-  const std::vector<float>& boundary = mesh->GetBoundaryFaces();
+  // The points go up with the scalars they carry. The previous mesh's arrays go first:
+  // they must not count against this one's binding budget. The resolve does not read
+  // the boundary faces, the boundary pass not the tetrahedra.
+  const std::vector<uint32_t>& records = mesh->GetRecords();
+  const std::vector<uint32_t>& boundary = mesh->GetBoundaryFaces();
+  constexpr size_t recordWords = vtkTetrahedralMesh::kRecordWords;
   constexpr size_t boundaryWords = vtkTetrahedralMesh::kBoundaryWords;
   this->GetPasses().ReleaseMeshArrays();
-  if (!this->UploadMeshArray(PlanesArray, "planes", planes.data(), planes.size() / 16, 16 * sizeof(float),
-        true) ||
-    !this->UploadMeshArray(NeighborsArray, "neighbours", neighbors.data(), neighbors.size() / 4,
-      4 * sizeof(int32_t), true) ||
+  this->Impl->CellScalars = false;
+  if (!this->UploadMeshArray(TetrahedraArray, "tetrahedra", records.data(), records.size() / recordWords,
+        recordWords * sizeof(uint32_t), true, false) ||
     !this->UploadMeshArray(BoundaryArray, "boundary faces", boundary.data(), boundary.size() / boundaryWords,
-      boundaryWords * sizeof(float), false))
+      boundaryWords * sizeof(uint32_t), false, true))
   {
     return false;
   }
@@ -108,28 +112,51 @@ bool vtkTetrahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   return true;
 }
 
-// The gradient form of each tetrahedron's field, relative to the range of the values
-// used: s' = (s - origin) * scale = (g scale) . x + (c - origin) scale.
+// Per point its position and, with point data, its scalar relative to the range of the
+// values used (s - origin) * scale, in one vec4: the resolve reads a corner's position
+// and value together. Cell data: one value per tetrahedron, in an array of its own,
+// and the points' fourth word unused.
 bool vtkTetrahedralRayCastMapper::UploadScalars(vtkDataArray* array, int association)
 {
+  vtkTetrahedralMesh* mesh = this->Impl->Mesh;
   const int component = this->ScalarComponent;
   auto value = [array, component](vtkIdType i) { return vtkHexahedralMesh::ScalarValue(array, i, component); };
+  const bool cellScalars = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
   double range[2];
-  const std::vector<double> field =
-    this->Impl->Mesh->LinearField(association == vtkDataObject::FIELD_ASSOCIATION_CELLS, value, range);
+  const std::vector<double> scalars = mesh->Scalars(cellScalars, value, range);
   this->SetScalarRange(range[0], range[1]);
-  const double origin = this->GetScalarOrigin(), scale = this->GetScalarScale();
-  std::vector<float> mapped(field.size());
-  for (size_t i = 0; i < field.size(); i += 4)
+  // Non-finite values come as NaN, and stay NaN through the map (transparent), where an
+  // infinite one would not.
+  auto mapped = [this](double s) { return this->MapScalar(s); };
+  const std::vector<double>& points = mesh->GetPoints();
+  const size_t numPoints = points.size() / 3;
+  std::vector<float> pointData(4 * numPoints);
+  for (size_t i = 0; i < numPoints; ++i)
   {
-    for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c)
     {
-      mapped[i + k] = static_cast<float>(field[i + k] * scale);
+      pointData[4 * i + c] = static_cast<float>(points[3 * i + c]);
     }
-    mapped[i + 3] = static_cast<float>((field[i + 3] - origin) * scale);
+    pointData[4 * i + 3] = cellScalars ? 0.0f : mapped(scalars[i]);
   }
+  if (this->Impl->CellScalars && !cellScalars)
+  {
+    this->GetPasses().ReleaseMeshArray(CellScalarsArray);
+  }
+  this->Impl->CellScalars = false;
+  if (!this->UploadMeshArray(PointsArray, "points", pointData.data(), numPoints, 4 * sizeof(float), true, true))
+  {
+    return false;
+  }
+  if (!cellScalars)
+  {
+    return true;
+  }
+  std::vector<float> cellData(scalars.size());
+  std::transform(scalars.begin(), scalars.end(), cellData.begin(), mapped);
+  this->Impl->CellScalars = true;
   return this->UploadMeshArray(
-    FieldArray, "field", mapped.data(), mapped.size() / 4, 4 * sizeof(float), true);
+    CellScalarsArray, "cell scalars", cellData.data(), cellData.size(), sizeof(float), true, false);
 }
 
 void vtkTetrahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* transferFunction)
@@ -143,11 +170,12 @@ void vtkTetrahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* tr
 std::string vtkTetrahedralRayCastMapper::GetShaderDefinitions()
 {
   std::string d;
-  d += this->MeshArrayDefinitions(PlanesArray, "PLANES");
-  d += this->MeshArrayDefinitions(NeighborsArray, "NEIGHBORS");
+  d += this->MeshArrayDefinitions(TetrahedraArray, "TETRAHEDRA");
   d += this->MeshArrayDefinitions(BoundaryArray, "BOUNDARY");
-  d += this->MeshArrayDefinitions(FieldArray, "FIELD");
-  d += Passes::Define("HV_BOUNDARY_WORDS", vtkTetrahedralMesh::kBoundaryWords);
+  d += this->MeshArrayDefinitions(PointsArray, "POINTS");
+  d += this->MeshArrayDefinitions(CellScalarsArray, "CELL_SCALARS");
+  d += Passes::Define("HV_CELL_SCALARS", this->Impl->CellScalars ? 1 : 0);
+  d += Passes::Define("HV_NEGATIVE_BIT", std::to_string(vtkTetrahedralMesh::kNegativeBit) + "u");
   return d;
 }
 

@@ -5,8 +5,11 @@
  *
  * What a renderer that needs tetrahedra does with a hexahedral mesh split by
  * vtkHexahedraToTetrahedra, built as faithfully as the hexahedral mapper so that the
- * comparison is fair: each tetrahedron stores its four face planes, its four neighbours
- * and the gradient form of its linear scalar (96 bytes); rays enter
+ * comparison is fair: each tetrahedron stores its point ids (sorted) and its four
+ * neighbours (32 bytes), each point its position and scalar (16 bytes); the face planes
+ * and the linear scalar are computed from the corners as the walk enters a tetrahedron
+ * (the thesis stores them: 96 bytes, which at 5*10^4 hexahedra needed more storage
+ * blocks than a stage may declare once split; docs/tetrahedral-path.md); rays enter
  * through the boundary faces, leave each tetrahedron by the nearest plane they cross
  * (docs/tetrahedral-path.md), and between front and back scalar every transfer-function node is handled,
  * found with the control-point table (vtkControlPointTable), each piece

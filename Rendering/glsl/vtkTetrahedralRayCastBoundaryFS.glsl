@@ -1,6 +1,7 @@
 // Boundary pass: faces are planar, so the rasteriser's coverage is exact; record where
 // the pixel's ray meets the face's plane, entering or leaving the mesh.
 flat in uint vCellFace;
+flat in vec4 vPlane; // outward
 
 //VTK::TetrahedralRayCastCommon::Dec
 
@@ -9,7 +10,7 @@ void main()
   vec3 o, d;
   PixelRay(gl_FragCoord.xy, o, d);
   float facing;
-  float t = PlaneHit(vCellFace >> 2, int(vCellFace & 3u), o, d, facing);
+  float t = PlaneHit(vPlane, o, d, facing);
   if (facing == 0.0 || !(t >= 0.0 && t <= 1.0))
   {
     return;

@@ -3,7 +3,8 @@
 // docs/tetrahedral-path.md), integrating
 // the linear scalar of each with every node it crosses.
 
-// The resolve does not read the boundary faces: their blocks are not declared here.
+// The resolve reads the tetrahedra and the points, not the boundary faces: their blocks
+// are not declared here.
 #define HV_RESOLVE_PASS
 //VTK::TetrahedralRayCastCommon::Dec
 
@@ -12,30 +13,36 @@ uniform float CrossingTolerance; // for crossings of the boundary at one t
 
 layout(location = 0) out vec4 fragOutput0;
 
-// The face the ray leaves the tetrahedron through (forward), or enters it through
+// One candidate of NextFace: face f with its outward plane.
+void ConsiderFace(int f, vec4 plane, int entryFace, vec3 o, vec3 d, bool forward, inout int face, inout float best)
+{
+  if (f == entryFace)
+  {
+    return;
+  }
+  float facing;
+  float t = PlaneHit(plane, o, d, facing);
+  if (forward ? (facing > 0.0 && t < best) : (facing < 0.0 && t > best))
+  {
+    best = t;
+    face = f;
+  }
+}
+
+// The face the ray leaves tetrahedron T through (forward), or enters it through
 // (backward), other than `entryFace`. A tetrahedron is convex: the ray leaves at the
 // smallest plane parameter among the faces it leaves through (docs/tetrahedral-path.md) and enters at the
 // largest among those it enters through, whatever t0 is; rounding can only put that
 // before t0 (a ray grazing an edge), and the result is clamped to t0. Returns the
 // face, or -1 (a ray parallel to every candidate).
-int NextFace(uint tet, int entryFace, vec3 o, vec3 d, float t0, bool forward, out float best)
+int NextFace(Tetrahedron T, int entryFace, vec3 o, vec3 d, float t0, bool forward, out float best)
 {
   int face = -1;
   best = forward ? 1e30 : -1e30;
-  for (int f = 0; f < 4; ++f)
-  {
-    if (f == entryFace)
-    {
-      continue;
-    }
-    float facing;
-    float t = PlaneHit(tet, f, o, d, facing);
-    if (forward ? (facing > 0.0 && t < best) : (facing < 0.0 && t > best))
-    {
-      best = t;
-      face = f;
-    }
-  }
+  ConsiderFace(0, T.Plane[0], entryFace, o, d, forward, face, best);
+  ConsiderFace(1, T.Plane[1], entryFace, o, d, forward, face, best);
+  ConsiderFace(2, T.Plane[2], entryFace, o, d, forward, face, best);
+  ConsiderFace(3, T.Plane[3], entryFace, o, d, forward, face, best);
   if (face >= 0)
   {
     best = forward ? max(best, t0) : min(best, t0);
@@ -48,11 +55,12 @@ uint CellSegments = 0u; // tetrahedra this pixel's ray crossed, summed into Coun
 float Traverse(uint tet, int entryFace, float t0, vec3 o, vec3 d, float worldLength, float tMax,
   inout PieceResult acc)
 {
+  Tetrahedron T = LoadTetrahedron(tet);
   for (int step = 0; step < MaxSteps; ++step)
   {
     ++CellSegments;
     float t1;
-    int face = NextFace(tet, entryFace, o, d, t0, true, t1);
+    int face = NextFace(T, entryFace, o, d, t0, true, t1);
     if (face < 0)
     {
       if (step > 0)
@@ -63,8 +71,8 @@ float Traverse(uint tet, int entryFace, float t0, vec3 o, vec3 d, float worldLen
     }
     bool clipped = t1 > tMax;
     t1 = min(t1, tMax);
-    float sF = FieldAt(tet, o + t0 * d);
-    float sB = FieldAt(tet, o + t1 * d);
+    float sF = FieldAt(T, o + t0 * d);
+    float sB = FieldAt(T, o + t1 * d);
     if (!(isnan(sF) || isnan(sB))) // NaN scalars: transparent
     {
       CompositeFrontToBack(acc, IntegrateLinearSegment(sF, sB, (t1 - t0) * worldLength));
@@ -80,6 +88,7 @@ float Traverse(uint tet, int entryFace, float t0, vec3 o, vec3 d, float worldLen
     }
     tet = uint(neighbor) >> 2;
     entryFace = neighbor & 3;
+    T = EnterTetrahedron(T, face, tet, entryFace);
     t0 = t1;
   }
   atomicAdd(Counters[HV_COUNTER_STEP_LIMIT_HITS], 1u);
@@ -90,10 +99,11 @@ float Traverse(uint tet, int entryFace, float t0, vec3 o, vec3 d, float worldLen
 // tetrahedron containing the origin.
 bool LocateOrigin(uint tet, int face, float t, vec3 o, vec3 d, out uint originTet)
 {
+  Tetrahedron T = LoadTetrahedron(tet);
   for (int step = 0; step < MaxSteps; ++step)
   {
     float previousT;
-    int previous = NextFace(tet, face, o, d, t, false, previousT);
+    int previous = NextFace(T, face, o, d, t, false, previousT);
     if (previous < 0)
     {
       return false;
@@ -110,6 +120,7 @@ bool LocateOrigin(uint tet, int face, float t, vec3 o, vec3 d, out uint originTe
     }
     tet = uint(neighbor) >> 2;
     face = neighbor & 3;
+    T = EnterTetrahedron(T, previous, tet, face);
     t = previousT;
   }
   return false;

@@ -191,7 +191,7 @@ int TestHexVolumeMapperBadInput(int, char*[])
     HV_CHECK(hvtest::LitPixels(mRef) > litGood / 2 && hvtest::LitPixels(cRef) > litGood / 4, name << ": nothing drawn");
     HV_CHECK(em.Maximum <= 2.0 && ec.Maximum <= 2.0,
       name << ": magnitude differs by " << em.Maximum << ", component by " << ec.Maximum);
-    // Blocks of 64 bytes (two cells, or one tetrahedron's planes, each): more blocks
+    // Blocks of 64 bytes (two cells, or two tetrahedra, each): more blocks
     // than any resolve can bind, refused; drawn again once the cap is lifted.
     if (method <= vtkHexVolumeMapper::TETRAHEDRA_6)
     {

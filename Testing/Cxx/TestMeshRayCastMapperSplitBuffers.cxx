@@ -2,15 +2,15 @@
 // below the arrays' sizes, every method that keeps the mesh in storage buffers renders
 // the image it renders with one block per array, to the bit.
 // - 50400 hexahedra, 1 MiB blocks: quadrature and adaptive (cells and neighbours split);
-//   tetrahedra 5 and 6 at 1 MiB render identically or, where their blocks are more than
-//   the fragment resolve can bind (16 per stage on llvmpipe: the planes alone take 16
-//   blocks of 1 MiB), are refused with an error naming the sizes; at 4 MiB they must
-//   render (planes, neighbours, field split);
+//   tetrahedra 5 and 6 (tetrahedra split: 8 and 9 blocks, with the points the 9 and 10
+//   of the 11 llvmpipe's fragment resolve can bind); at 256 KiB the tetrahedra need more
+//   blocks than that: rendered identically where the GL binds them, else refused with an
+//   error naming the sizes;
 // - a mesh whose points (and their scalars) outnumber its cells, the used points spread
 //   over the whole array: points in 4 blocks, scalars in 2 (quadrature; with the cells
 //   and neighbours, the 8 blocks llvmpipe's compute resolve has for the mesh);
-// - a slab two cells thick as 5 tetrahedra per hexahedron: the boundary faces, the
-//   largest array after the planes, in 2 blocks.
+// - a slab two cells thick as 5 tetrahedra per hexahedron at 64 KiB: the tetrahedra in
+//   8 blocks, the points and the boundary faces in 2 each.
 // A camera move after a split uploads nothing; lifting the cap goes back to one block
 // per array.
 #include "HexVolumeMapperTestUtilities.h"
@@ -149,14 +149,13 @@ int TestMeshRayCastMapperSplitBuffers(int, char*[])
   const Case cases[] = {
     { "quadrature, 1 MiB", large, vtkHexVolumeMapper::QUADRATURE, MiB, 5, 7, false },
     { "adaptive, 1 MiB", large, vtkHexVolumeMapper::ADAPTIVE_LINEAR, MiB, 5, 7, false },
-    { "tet5, 1 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_5, MiB, 4, 24, true },
-    { "tet5, 4 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_5, 4 * MiB, 4, 7, false },
-    { "tet6, 1 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_6, MiB, 4, 29, true },
-    { "tet6, 4 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_6, 4 * MiB, 4, 10, false },
+    { "tet5, 1 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_5, MiB, 3, 10, false },
+    { "tet6, 1 MiB", large, vtkHexVolumeMapper::TETRAHEDRA_6, MiB, 3, 11, false },
+    { "tet6, 256 KiB", large, vtkHexVolumeMapper::TETRAHEDRA_6, 256 * 1024, 3, 42, true },
     // 12 * 8192 bytes: 8192 points, 24576 scalars a block.
     { "spread points, quadrature, 96 KiB", spread, vtkHexVolumeMapper::QUADRATURE, 12 * 8192, 5, 9, false },
-    // Planes in 4 blocks, boundary faces in 2.
-    { "slab, tet5, 256 KiB", slab, vtkHexVolumeMapper::TETRAHEDRA_5, 256 * 1024, 4, 8, false },
+    // Tetrahedra in 8 blocks, points and boundary faces in 2 each.
+    { "slab, tet5, 64 KiB", slab, vtkHexVolumeMapper::TETRAHEDRA_5, 64 * 1024, 3, 12, false },
   };
 
   vtkUnstructuredGrid* shown = nullptr;

@@ -138,8 +138,10 @@ int TestTetrahedralRayCastMapper(int, char*[])
   const double perHex = scene.Mapper->GetUploadedBytesPerOriginalCell();
   std::cout << scene.Mapper->GetNumberOfTetrahedra() << " tetrahedra from " << boxHexes->GetNumberOfCells()
             << " hexahedra: " << perTet << " bytes per tetrahedron, " << perHex << " per hexahedron\n";
-  HV_CHECK(perTet >= 96.0 && perTet <= 130.0, "bytes per tetrahedron " << perTet);
-  HV_CHECK(perHex >= 480.0, "bytes per hexahedron " << perHex);
+  // 32 bytes of ids and neighbours per tetrahedron, plus 16 per point and per boundary
+  // triangle (docs/tetrahedral-path.md, section 1): 43.6 here, 249 per hexahedron.
+  HV_CHECK(perTet >= 32.0 && perTet <= 48.0, "bytes per tetrahedron " << perTet);
+  HV_CHECK(perHex >= 5 * 32.0 && perHex <= 6 * 48.0, "bytes per hexahedron " << perHex);
 
   // 2. Non-convex (re-entry): the built-in sector with planar boundary faces and a
   // linear field, against the hexahedral reference, both splits.
