@@ -168,9 +168,15 @@ def sanitizer_environment(logs):
 
 
 def allocator_limit(report):
-    """An ASan report that is only an allocation past the limit set above."""
-    errors = [l for l in report.splitlines() if "ERROR: AddressSanitizer" in l]
-    return len(errors) == 1 and ("exceeds maximum supported size" in errors[0] or "allocator is out of memory" in errors[0])
+    """An ASan report that is only an allocation past the limit set above: one error
+    saying so (operator new), or only warnings that an allocation failed (malloc, which
+    then returns null: the reader reports it, the file is refused)."""
+    lines = [l for l in report.splitlines() if l.strip()]
+    errors = [l for l in lines if "ERROR: AddressSanitizer" in l]
+    if errors:
+        return len(errors) == 1 and ("exceeds maximum supported size" in errors[0] or
+                                     "allocator is out of memory" in errors[0])
+    return bool(lines) and all("WARNING: AddressSanitizer failed to allocate" in l for l in lines)
 
 
 def run(path, png):
