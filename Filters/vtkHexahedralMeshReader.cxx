@@ -142,7 +142,7 @@ public:
 
   /**
    * Whether every array the file declares could be held by a file of its size: its
-   * values (tuples of its piece times NumberOfComponents) times their size at most
+   * values (tuples of its piece times NumberOfComponents, each at least a byte) at most
    * kMaximumExpansion times the file's bytes, compressed or not. A corrupt component
    * count (3 made 2^31) otherwise keeps VTK's reader busy until the CPU budget of the
    * CLI's reading process ends it, a minute later. After UpdateInformation.

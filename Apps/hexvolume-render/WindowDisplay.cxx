@@ -30,8 +30,8 @@ hexvolume::WindowDisplay::WindowDisplay(vtkRenderWindow* window)
   {
     throw RenderError("no X display to render with (DISPLAY is not set; run under xvfb-run, say)");
   }
-  // The refusals seen come from a server too busy to accept: they pass in well under a
-  // second. Tries 50 ms, 100 ms, ... apart, about 10 s in all.
+  // The refusals seen come from a server resetting after its last client left: they
+  // pass in well under a second. Tries 50 ms, 100 ms, ... apart, about 10 s in all.
   const int tries = 20;
   for (int i = 0; i < tries && !this->Display; ++i)
   {
