@@ -541,16 +541,46 @@ struct HEXVOLUME_EXPORT GaussLegendreRule
 constexpr int kMaxQuadratureOrder = 16;
 HEXVOLUME_EXPORT const GaussLegendreRule& GetGaussLegendreRule(int n);
 
+/// The colour of the n-point rule over a piece of parameter length h, x = lambda - la:
+/// g the cubic and e the extinction's coefficients in x (times L for depth).
+template <typename T>
+inline Vec3<T> QuadratureColor(const T g[4], const T e[4], T h, T L, const IntervalLinear<T>& tfi, int n,
+  const T* nodes, const T* weights)
+{
+  Vec3<T> color(T(0));
+  for (int i = 0; i < n; ++i)
+  {
+    const T x = T(0.5) * h * (nodes[i] + T(1));
+    const T s = EvaluateCubic(g, x);
+    const T tau = std::max(e[0] + x * (e[1] + x * (e[2] + x * e[3])), T(0));
+    const T depthToX = L * x * (e[0] + x * (e[1] / T(2) + x * (e[2] / T(3) + x * e[3] / T(4))));
+    color += (T(0.5) * h * L * weights[i] * tau * std::exp(-std::max(depthToX, T(0)))) * tfi.Kappa(s);
+  }
+  return color;
+}
+
+/// An n-point rule's weights and nodes on [-1, 1], for the estimate of error control.
+template <typename T>
+struct QuadratureRule
+{
+  int Order = 0;
+  const T* Nodes = nullptr;
+  const T* Weights = nullptr;
+};
+
 /**
  * One Gauss-Legendre rule over a piece: lambda in [la, lb] of a segment of world
  * length L, scalar f = cubic c, transfer-function interval `tfi`. tau(f(lambda)) is a
  * cubic in lambda, so the optical depth is an exact quartic; the colour integral uses
  * the n-point rule (`nodes`, `weights` on [-1,1]). Accurate while the piece's optical
- * depth stays below about n / 2 (see IntegratePieceQuadrature).
+ * depth stays below about n / 2 (see IntegratePieceQuadrature). With `estimate` (error
+ * control), `estimateColor` is also set: the colour by the estimate's rule from the
+ * same cubic and depth (its transmittance is the same, exact).
  */
 template <typename T>
 inline PieceResult<T> IntegrateSubPieceQuadrature(const T c[4], T la, T lb, T L,
-  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights)
+  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights,
+  const QuadratureRule<T>* estimate = nullptr, Vec3<T>* estimateColor = nullptr)
 {
   PieceResult<T> result;
   const T h = lb - la;
@@ -561,24 +591,18 @@ inline PieceResult<T> IntegrateSubPieceQuadrature(const T c[4], T la, T lb, T L,
   T g[4];
   ShiftCubic(c, la, g);
   // tau along the piece in x = lambda - la: e0 + e1 x + e2 x^2 + e3 x^3 (times L for depth).
-  const T e0 = tfi.TauBase + tfi.TauSlope * (g[0] - tfi.ScalarBase);
-  const T e1 = tfi.TauSlope * g[1];
-  const T e2 = tfi.TauSlope * g[2];
-  const T e3 = tfi.TauSlope * g[3];
-  const T depth = L * h * (e0 + h * (e1 / T(2) + h * (e2 / T(3) + h * e3 / T(4))));
+  const T e[4] = { tfi.TauBase + tfi.TauSlope * (g[0] - tfi.ScalarBase), tfi.TauSlope * g[1], tfi.TauSlope * g[2],
+    tfi.TauSlope * g[3] };
+  const T depth = L * h * (e[0] + h * (e[1] / T(2) + h * (e[2] / T(3) + h * e[3] / T(4))));
   result.Transmittance = std::exp(-std::max(depth, T(0)));
   if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
   {
     return result; // zero extinction: no emission, no quadrature
   }
-  for (int i = 0; i < n; ++i)
+  result.Color = QuadratureColor(g, e, h, L, tfi, n, nodes, weights);
+  if (estimate && estimateColor)
   {
-    const T x = T(0.5) * h * (nodes[i] + T(1));
-    const T s = EvaluateCubic(g, x);
-    const T tau = std::max(e0 + x * (e1 + x * (e2 + x * e3)), T(0));
-    const T depthToX = L * x * (e0 + x * (e1 / T(2) + x * (e2 / T(3) + x * e3 / T(4))));
-    result.Color += (T(0.5) * h * L * weights[i] * tau * std::exp(-std::max(depthToX, T(0)))) *
-      tfi.Kappa(s);
+    *estimateColor = QuadratureColor(g, e, h, L, tfi, estimate->Order, estimate->Nodes, estimate->Weights);
   }
   return result;
 }
@@ -599,17 +623,29 @@ inline int QuadratureSubPieces(const T c[4], T la, T lb, T L, const IntervalLine
 
 /// The n-point rule on each of `count` equal sub-pieces of [la, lb], composited front to
 /// back until the transmittance is negligible.
+/// With `estimate`, `estimateColor` is the estimate's colour composited the same way.
 template <typename T>
 inline PieceResult<T> IntegrateSubPiecesQuadrature(const T c[4], T la, T lb, T L,
-  const IntervalLinear<T>& tfi, int count, int n, const T* nodes, const T* weights)
+  const IntervalLinear<T>& tfi, int count, int n, const T* nodes, const T* weights,
+  const QuadratureRule<T>* estimate = nullptr, Vec3<T>* estimateColor = nullptr)
 {
   PieceResult<T> result;
+  if (estimateColor)
+  {
+    *estimateColor = Vec3<T>(T(0));
+  }
   const T h = lb - la;
   for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
   {
     const T a = la + h * T(k) / T(count);
     const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
-    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights));
+    Vec3<T> subEstimate(T(0));
+    const PieceResult<T> sub = IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights, estimate, &subEstimate);
+    if (estimateColor)
+    {
+      *estimateColor += result.Transmittance * subEstimate;
+    }
+    CompositeFrontToBack(result, sub);
   }
   return result;
 }
@@ -726,17 +762,19 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
     return PieceResult<T>();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
-  PieceResult<T> result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
+  const bool estimated = estimateOrder < n;
+  const QuadratureRule<T> rule{ estimateOrder, estimateNodes, estimateWeights };
+  PieceResult<T> estimate;
+  PieceResult<T> result = IntegrateSubPiecesQuadrature(
+    c, la, lb, L, tfi, count, n, nodes, weights, estimated ? &rule : nullptr, &estimate.Color);
   if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
   {
     return result;
   }
   // The optical depth is exact, so the opacity share of the budget is known here.
   const T budget = lengthBudget + errorPerOpacity * (T(1) - result.Transmittance);
-  if (estimateOrder < n &&
-    PieceDifference(result,
-      IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimateOrder, estimateNodes, estimateWeights)) <=
-      budget)
+  estimate.Transmittance = result.Transmittance;
+  if (estimated && PieceDifference(result, estimate) <= budget)
   {
     return result;
   }

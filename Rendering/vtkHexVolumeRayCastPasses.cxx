@@ -355,6 +355,7 @@ std::string vtkHexVolumeRayCastPasses::CommonDefinitions()
   s += Define("HV_COUNTER_PATCH_TESTS", PatchTests);
   s += Define("HV_COUNTER_TRANSFER_FUNCTION_READS", TransferFunctionReads);
   s += Define("HV_COUNTER_PSI_TABLE_READS", PsiTableReads);
+  s += Define("HV_COUNTER_MAPPED_POINTS", MappedPoints);
   s += Define("HV_COUNTER_COVERED_PIXELS", CoveredPixels);
   s += Define("HV_RAY_STATE_BINDING", RayStateBinding);
   s += Define("HV_ACTIVE_RAYS_IN_BINDING", ActiveRaysInBinding);

@@ -106,6 +106,7 @@ public:
     PatchTests,            // ray/bilinear-patch tests of the walk (faces tried for an exit)
     TransferFunctionReads, // floats read from the transfer-function nodes by the integration
     PsiTableReads,         // floats read from the psi table (4 per lookup)
+    MappedPoints,          // ray points mapped back into a curved cell (error control's true path)
     CoveredPixels,         // pixels whose ray has at least one boundary crossing
     NumberOfCounters
   };

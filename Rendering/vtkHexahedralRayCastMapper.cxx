@@ -211,15 +211,26 @@ struct IntervalSensitivities
 // body diagonals and twelve face diagonals: the world midpoint of each is mapped back
 // (Newton) and the field there compared with the field at the parametric midpoint. A
 // straight path's deviation is largest about its middle and grows with the square of
-// its length, so the longest chords give the largest; twice that is returned, for the
-// cubic part of the deviation and chords off the diagonals. 0 for a parallelepiped.
-double StraightPathDeviation(const hvn::Vec3<double> x[8], const double f[8])
+// its length, so the longest chords give the largest. Deviation: twice the largest,
+// for the cubic part of the deviation and chords off the diagonals; Curvature: twice
+// the largest over the chord's squared world length, so that a segment of world length
+// L through the cell is taken to deviate by about Curvature L^2 (the shader's test
+// before it maps anything back). Both 0 for a parallelepiped, infinite where Newton
+// cannot tell.
+struct StraightPath
 {
+  double Deviation = 0.0;
+  double Curvature = 0.0;
+};
+
+StraightPath StraightPathDeviation(const hvn::Vec3<double> x[8], const double f[8])
+{
+  StraightPath path;
   hvn::Vec3<double> ax[8];
   hvn::TrilinearCoefficients(x, ax);
   if (!(glm::length(ax[4]) + glm::length(ax[5]) + glm::length(ax[6]) + glm::length(ax[7]) > 0.0))
   {
-    return 0.0;
+    return path;
   }
   double a[8];
   hvn::TrilinearCoefficients(f, a);
@@ -227,20 +238,38 @@ double StraightPathDeviation(const hvn::Vec3<double> x[8], const double f[8])
   // Corner pairs of the diagonals: body (0-6, 1-7, 2-4, 3-5), then each face's two.
   static const int chords[16][2] = { { 0, 6 }, { 1, 7 }, { 2, 4 }, { 3, 5 }, { 0, 2 }, { 1, 3 }, { 4, 6 },
     { 5, 7 }, { 0, 5 }, { 1, 4 }, { 3, 6 }, { 2, 7 }, { 0, 7 }, { 3, 4 }, { 1, 6 }, { 2, 5 } };
-  double largest = 0.0;
   for (const auto& chord : chords)
   {
     const int* c0 = hvn::kCornerParametric[chord[0]];
     const int* c1 = hvn::kCornerParametric[chord[1]];
     const hvn::Vec3<double> middle(0.5 * (c0[0] + c1[0]), 0.5 * (c0[1] + c1[1]), 0.5 * (c0[2] + c1[2]));
     hvn::Vec3<double> p;
-    if (!hvn::InvertTrilinear(ax, 0.5 * (x[chord[0]] + x[chord[1]]), middle, 20, 1e-12, 1e-12 * size, p))
+    const double squaredLength = glm::dot(x[chord[1]] - x[chord[0]], x[chord[1]] - x[chord[0]]);
+    if (!hvn::InvertTrilinear(ax, 0.5 * (x[chord[0]] + x[chord[1]]), middle, 20, 1e-12, 1e-12 * size, p) ||
+      !(squaredLength > 0.0))
     {
-      return std::numeric_limits<double>::infinity(); // too distorted to tell: follow the true path
+      // Too distorted to tell: follow the true path.
+      path.Deviation = path.Curvature = std::numeric_limits<double>::infinity();
+      return path;
     }
-    largest = std::max(largest, std::abs(hvn::EvaluateTrilinear(a, p) - hvn::EvaluateTrilinear(a, middle)));
+    const double deviation = 2.0 * std::abs(hvn::EvaluateTrilinear(a, p) - hvn::EvaluateTrilinear(a, middle));
+    path.Deviation = std::max(path.Deviation, deviation);
+    path.Curvature = std::max(path.Curvature, deviation / squaredLength);
   }
-  return 2.0 * largest;
+  return path;
+}
+
+// A curved cell's Curvature x sensitivity in 16 bits for the shader (CellCurvature):
+// 1/64 of an octave per step, rounded up so that the shader never takes less; 0 is
+// kept for cells that are not curved.
+uint32_t EncodeCurvature(double q)
+{
+  if (!(q < std::numeric_limits<double>::infinity()))
+  {
+    return 0xffffu;
+  }
+  const double code = std::ceil(64.0 * std::log2(std::max(q, 1e-300))) + 32768.0;
+  return static_cast<uint32_t>(std::min(std::max(code, 1.0), 65535.0));
 }
 }
 
@@ -428,10 +457,11 @@ void vtkHexahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* tra
   this->GetPasses().Upload(Passes::TableBinding, visible.data(), visible.size() * sizeof(uint32_t));
 }
 
-// Error control: one bit per cell after the visible bits, set where a straight
+// Error control: 16 bits per cell after the visible bits, not 0 where a straight
 // parametric path can be further from the ray's field than the tolerance allows along
-// any ray (the budget per length of the longest ray, the bounding box's diagonal, with
-// nothing in front). Only such cells pay for the true path (IntegrateCurvedSegment).
+// some ray (the budget per length of the longest ray, the bounding box's diagonal, with
+// nothing in front). Only such cells pay for the true path (IntegrateCurvedSegment),
+// and only on segments long enough for their curvature code to ask for it.
 void vtkHexahedralRayCastMapper::AppendCurvedCells(
   vtkLinearizedTransferFunction* transferFunction, std::vector<uint32_t>& bits)
 {
@@ -445,7 +475,7 @@ void vtkHexahedralRayCastMapper::AppendCurvedCells(
     (b[5] - b[4]) * (b[5] - b[4]));
   const vtkIdType numCells = mesh->GetNumberOfCells();
   const size_t offset = bits.size();
-  bits.resize(offset + static_cast<size_t>((numCells + 31) / 32), 0u);
+  bits.resize(offset + static_cast<size_t>((numCells + 1) / 2), 0u); // 16 bits per cell
   if (!(impl.CurvedSensitivity > 0.0) || !(diagonal > 0.0))
   {
     return;
@@ -472,9 +502,14 @@ void vtkHexahedralRayCastMapper::AppendCurvedCells(
       f[k] = double(this->MapScalar(scalars[id]));
     }
     const double sensitivity = sensitivities.LargestIn(*std::min_element(f, f + 8), *std::max_element(f, f + 8));
-    if (sensitivity > 0.0 && StraightPathDeviation(x, f) * sensitivity > budget)
+    if (!(sensitivity > 0.0))
     {
-      bits[offset + static_cast<size_t>(c / 32)] |= 1u << (c % 32);
+      continue;
+    }
+    const StraightPath path = StraightPathDeviation(x, f);
+    if (path.Deviation * sensitivity > budget)
+    {
+      bits[offset + static_cast<size_t>(c / 2)] |= EncodeCurvature(path.Curvature * sensitivity) << (16 * (c % 2));
       ++impl.NumberOfCurvedCells;
     }
   }

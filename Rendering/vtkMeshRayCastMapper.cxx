@@ -335,6 +335,7 @@ void vtkMeshRayCastMapper::ReportCounters(double start)
   this->LastNumberOfPatchTests = counters[Passes::PatchTests];
   this->LastNumberOfTransferFunctionReads = counters[Passes::TransferFunctionReads];
   this->LastNumberOfPsiTableReads = counters[Passes::PsiTableReads];
+  this->LastNumberOfMappedPoints = counters[Passes::MappedPoints];
   this->LastNumberOfCoveredPixels = counters[Passes::CoveredPixels];
   this->LastNumberOfDispatches = this->Base->GL.GetNumberOfDispatches();
   this->LastNumberOfBands = this->Base->GL.GetNumberOfBands();
@@ -485,6 +486,7 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
     os << indent << "LastNumberOfPatchTests: " << this->LastNumberOfPatchTests << "\n";
     os << indent << "LastNumberOfTransferFunctionReads: " << this->LastNumberOfTransferFunctionReads << "\n";
     os << indent << "LastNumberOfPsiTableReads: " << this->LastNumberOfPsiTableReads << "\n";
+    os << indent << "LastNumberOfMappedPoints: " << this->LastNumberOfMappedPoints << "\n";
     os << indent << "LastNumberOfCoveredPixels: " << this->LastNumberOfCoveredPixels << "\n";
   }
   os << indent << "LastNumberOfDispatches: " << this->LastNumberOfDispatches << "\n";

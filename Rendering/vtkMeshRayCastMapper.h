@@ -224,7 +224,9 @@ public:
    * a ray origin inside the mesh included). TransferFunctionReads
    * and PsiTableReads: floats the integration reads from the transfer-function node
    * table (5 per node loaded, 1 per node probed by a search) and from the psi table (4
-   * per lookup). CoveredPixels: pixels whose ray crosses the mesh boundary. Counted by
+   * per lookup). MappedPoints: points of the ray mapped back into a curved cell by
+   * Newton (error control's true path, vtkHexahedralRayCastMapper::SetErrorTolerance;
+   * 0 without it). CoveredPixels: pixels whose ray crosses the mesh boundary. Counted by
    * the hexahedral resolve; the tetrahedral one counts none of these (0). The GPU
    * counters are 32-bit: a frame of more than 2^32 reads would wrap.
    */
@@ -232,6 +234,7 @@ public:
   vtkGetMacro(LastNumberOfPatchTests, vtkIdType);
   vtkGetMacro(LastNumberOfTransferFunctionReads, vtkIdType);
   vtkGetMacro(LastNumberOfPsiTableReads, vtkIdType);
+  vtkGetMacro(LastNumberOfMappedPoints, vtkIdType);
   vtkGetMacro(LastNumberOfCoveredPixels, vtkIdType);
   ///@}
 
@@ -357,6 +360,7 @@ protected:
   vtkIdType LastNumberOfPatchTests = 0;
   vtkIdType LastNumberOfTransferFunctionReads = 0;
   vtkIdType LastNumberOfPsiTableReads = 0;
+  vtkIdType LastNumberOfMappedPoints = 0;
   vtkIdType LastNumberOfCoveredPixels = 0;
 
 private:

@@ -37,13 +37,15 @@ void PrintProfileJson(std::ostream& os, const hexvolume::ProfileResult& p)
      << ", \"covered_pixels\": " << Count(p.CoveredPixels) << ", \"cell_segments\": " << Count(p.CellSegments)
      << ", \"integrated_pieces\": " << Count(p.IntegratedPieces) << ", \"patch_tests\": " << Count(p.PatchTests)
      << ", \"tf_reads\": " << Count(p.TransferFunctionReads) << ", \"psi_reads\": " << Count(p.PsiTableReads)
+     << ", \"mapped_points\": " << Count(p.MappedPoints)
      << ", \"segments_per_pixel\": " << Per(p.CellSegments, p.CoveredPixels)
      << ", \"resolve_us_per_pixel\": " << 1e6 * Per(p.ResolvePass, p.CoveredPixels)
      << ", \"resolve_ns_per_segment\": " << 1e9 * Per(p.ResolvePass, p.CellSegments)
      << ", \"pieces_per_segment\": " << Per(p.IntegratedPieces, p.CellSegments)
      << ", \"patch_tests_per_segment\": " << Per(p.PatchTests, p.CellSegments)
      << ", \"tf_reads_per_segment\": " << Per(p.TransferFunctionReads, p.CellSegments)
-     << ", \"psi_reads_per_segment\": " << Per(p.PsiTableReads, p.CellSegments) << "}";
+     << ", \"psi_reads_per_segment\": " << Per(p.PsiTableReads, p.CellSegments)
+     << ", \"mapped_points_per_segment\": " << Per(p.MappedPoints, p.CellSegments) << "}";
 }
 
 std::string JsonString(const std::string& s)
@@ -150,7 +152,8 @@ void hexvolume::PrintReport(
          << Per(p.CellSegments, p.CoveredPixels) << " per pixel), per segment: " << Per(p.IntegratedPieces, p.CellSegments)
          << " pieces, " << Per(p.PatchTests, p.CellSegments) << " patch tests, "
          << Per(p.TransferFunctionReads, p.CellSegments) << " transfer-function and "
-         << Per(p.PsiTableReads, p.CellSegments) << " psi-table floats read\n";
+         << Per(p.PsiTableReads, p.CellSegments) << " psi-table floats read, "
+         << Per(p.MappedPoints, p.CellSegments) << " ray points mapped back\n";
     }
   }
 }

@@ -32,6 +32,7 @@ struct ProfileResult
   double PatchTests = 0.0;
   double TransferFunctionReads = 0.0; // floats
   double PsiTableReads = 0.0;         // floats
+  double MappedPoints = 0.0;          // ray points mapped back into curved cells
 };
 
 struct RenderResult

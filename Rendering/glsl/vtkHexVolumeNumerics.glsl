@@ -26,6 +26,7 @@ uint ProfilePieces = 0u;       // (sub-)pieces integrated: rule applications, pr
 uint ProfilePatchTests = 0u;   // ray/patch tests, counted by the including shader
 uint ProfileNodeReads = 0u;    // floats read from TFNodes
 uint ProfilePsiReads = 0u;     // floats read from PsiTable
+uint ProfileMappedPoints = 0u; // ray points mapped back into curved cells, counted by the including shader
 #endif
 // The blend mode (vtkVolumeMapper's values; docs/blend-modes.md): a shader that does
 // not define it composites.
@@ -603,40 +604,57 @@ void CompositeFrontToBack(inout PieceResult front, PieceResult back)
   front.Transmittance *= back.Transmittance;
 }
 
-// One Gauss-Legendre rule over the piece (accurate while its depth is below about
-// HV_QUADRATURE_ORDER / 2).
-PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, bool estimate)
+// The colour of one Gauss-Legendre rule over a piece of parameter length h, x = lambda
+// - la: the compiled order's, or (estimate) the rule of half the order; g the cubic and
+// e the extinction's coefficients in x (times L for depth).
+vec3 QuadratureColor(vec4 g, vec4 e, float la, float h, float L, IntervalLinear tfi, bool estimate)
 {
 #ifdef HV_PROFILE
   ++ProfilePieces;
 #endif
+  vec3 color = vec3(0.0);
+  int order = estimate ? HV_ESTIMATE_ORDER : HV_QUADRATURE_ORDER;
+  for (int i = 0; i < order; ++i)
+  {
+    float x = 0.5 * h * ((estimate ? EstimateNodes[i] : QuadratureNodes[i]) + 1.0);
+    float s = EvaluateCubic(g, x);
+    float tau = max(e.x + x * (e.y + x * (e.z + x * e.w)), 0.0);
+    float depthToX = L * x * (e.x + x * (e.y / 2.0 + x * (e.z / 3.0 + x * e.w / 4.0)));
+    float weight = estimate ? EstimateWeights[i] : QuadratureWeights[i];
+    color += (0.5 * h * L * weight * tau * exp(-max(depthToX, 0.0))) * ShadedKappa(IntervalKappa(tfi, s), la + x);
+  }
+  return color;
+}
+
+// One Gauss-Legendre rule over the piece (accurate while its depth is below about
+// HV_QUADRATURE_ORDER / 2); with `estimate`, also the colour by the rule of half the
+// order, from the same cubic and depth (error control's estimate; its transmittance is
+// the same, exact).
+PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, bool estimate,
+  out vec3 estimateColor)
+{
   PieceResult result = EmptyPiece();
+  estimateColor = vec3(0.0);
   float h = lb - la;
   if (!(h > 0.0))
   {
     return result;
   }
   vec4 g = ShiftCubic(c, la);
-  float e0 = tfi.TauBase + tfi.TauSlope * (g.x - tfi.ScalarBase);
-  float e1 = tfi.TauSlope * g.y;
-  float e2 = tfi.TauSlope * g.z;
-  float e3 = tfi.TauSlope * g.w;
-  float depth = L * h * (e0 + h * (e1 / 2.0 + h * (e2 / 3.0 + h * e3 / 4.0)));
+  vec4 e = vec4(tfi.TauBase + tfi.TauSlope * (g.x - tfi.ScalarBase), tfi.TauSlope * g.yzw);
+  float depth = L * h * (e.x + h * (e.y / 2.0 + h * (e.z / 3.0 + h * e.w / 4.0)));
   result.Transmittance = exp(-max(depth, 0.0));
   if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
   {
+#ifdef HV_PROFILE
+    ++ProfilePieces; // a rule applied to nothing, counted as before
+#endif
     return result;
   }
-  int order = estimate ? HV_ESTIMATE_ORDER : HV_QUADRATURE_ORDER;
-  for (int i = 0; i < order; ++i)
+  result.Color = QuadratureColor(g, e, la, h, L, tfi, false);
+  if (estimate)
   {
-    float x = 0.5 * h * ((estimate ? EstimateNodes[i] : QuadratureNodes[i]) + 1.0);
-    float s = EvaluateCubic(g, x);
-    float tau = max(e0 + x * (e1 + x * (e2 + x * e3)), 0.0);
-    float depthToX = L * x * (e0 + x * (e1 / 2.0 + x * (e2 / 3.0 + x * e3 / 4.0)));
-    float weight = estimate ? EstimateWeights[i] : QuadratureWeights[i];
-    result.Color += (0.5 * h * L * weight * tau * exp(-max(depthToX, 0.0))) *
-      ShadedKappa(IntervalKappa(tfi, s), la + x);
+    estimateColor = QuadratureColor(g, e, la, h, L, tfi, true);
   }
   return result;
 }
@@ -653,16 +671,23 @@ int QuadratureSubPieces(vec4 c, float la, float lb, float L, IntervalLinear tfi)
   return pieces > 1.0 ? int(min(pieces, float(kMaxQuadratureSubPieces))) : 1;
 }
 
+// The rule on `count` equal sub-pieces, composited front to back; with `estimate`,
+// estimateColor is the estimate's colour composited the same way (its transmittance is
+// the rule's).
 PieceResult IntegrateSubPiecesQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, int count,
-  bool estimate)
+  bool estimate, out vec3 estimateColor)
 {
   PieceResult result = EmptyPiece();
+  estimateColor = vec3(0.0);
   float h = lb - la;
   for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)
   {
     float a = la + h * float(k) / float(count);
     float b = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
-    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, estimate));
+    vec3 subEstimate;
+    PieceResult sub = IntegrateSubPieceQuadrature(c, a, b, L, tfi, estimate, subEstimate);
+    estimateColor += result.Transmittance * subEstimate;
+    CompositeFrontToBack(result, sub);
   }
   return result;
 }
@@ -675,7 +700,8 @@ PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, Interv
   {
     return EmptyPiece();
   }
-  return IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, QuadratureSubPieces(c, la, lb, L, tfi), false);
+  vec3 unused;
+  return IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, QuadratureSubPieces(c, la, lb, L, tfi), false, unused);
 }
 
 PieceResult PartialPreIntegration(vec3 kappaF, vec3 kappaB, float tauF, float tauB, float D, float psi)
@@ -780,14 +806,16 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
     return EmptyPiece();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi);
-  PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
+  bool estimated = HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER;
+  PieceResult estimate;
+  PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimated, estimate.Color);
   if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
   {
     return result;
   }
   float budget = lengthBudget + errorPerOpacity * (1.0 - result.Transmittance);
-  if (HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER &&
-    PieceDifference(result, IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, true)) <= budget)
+  estimate.Transmittance = result.Transmittance;
+  if (estimated && PieceDifference(result, estimate) <= budget)
   {
     return result;
   }
@@ -795,7 +823,8 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
        ++refinement)
   {
     count *= 2;
-    PieceResult finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
+    vec3 unused;
+    PieceResult finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false, unused);
     float difference = PieceDifference(result, finer);
     result = finer;
     if (difference <= budget)

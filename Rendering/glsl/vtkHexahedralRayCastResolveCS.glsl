@@ -91,19 +91,36 @@ float RayErrorPerLength(vec3 o, vec3 d, float worldLength, float tMax)
 }
 
 // Set at upload where a straight parametric path may be too far from the true one for
-// the tolerance (vtkHexahedralRayCastMapper::UploadTables).
-bool CellIsCurved(uint cell)
+// the tolerance (vtkHexahedralRayCastMapper::AppendCurvedCells): a segment of world
+// length L through the cell may deviate by about CellCurvature L^2 times the cell's
+// largest ScalarSensitivity; 0 for a cell that is straight enough for any ray.
+float CellCurvature(uint cell)
 {
-  return ((VisibleCells[uint(CurvedCellsOffset) + (cell >> 5)] >> (cell & 31u)) & 1u) != 0u;
+  uint code = (VisibleCells[uint(CurvedCellsOffset) + (cell >> 1)] >> ((cell & 1u) * 16u)) & 0xffffu;
+  return code == 0u ? 0.0 : exp2((float(code) - 32768.0) / 64.0);
+}
+
+// Whether a segment of world length L through the cell needs the true path for the
+// ray's budget there (the length share, as IntegrateCurvedSegment's test).
+bool SegmentNeedsTruePath(uint cell, float L, float frontTransmittance)
+{
+  float curvature = CellCurvature(cell);
+  return curvature > 0.0 && curvature * L * L > ErrorPerLength / max(frontTransmittance, 1e-30);
 }
 
 // The field at the ray's point lambda of the segment, the point mapped back to the cell
-// (Newton from the straight path's point); where that fails, the straight path's value.
+// by Newton from the straight path's point moved by `bend` times 4 lambda (1 - lambda)
+// (a straight path's deviation is about that parabola: from the midpoint's, Newton then
+// has little left to do); where that fails, the straight path's value.
 float FieldOnRay(float a[8], vec3 ax[8], float size, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
-  float lambda, vec4 straight)
+  float lambda, vec4 straight, vec3 bend, out vec3 p)
 {
-  vec3 p;
-  bool found = InvertTrilinear(ax, o + mix(t0, t1, lambda) * d, mix(p0, p1, lambda), 8, 1e-5, 1e-6 * size, p);
+#ifdef HV_PROFILE
+  ++ProfileMappedPoints;
+#endif
+  vec3 guess = mix(p0, p1, lambda) + (4.0 * lambda * (1.0 - lambda)) * bend;
+  bool found = InvertTrilinear(ax, o + mix(t0, t1, lambda) * d, guess, 8, 1e-5, 1e-6 * size, p);
+  p = found ? p : guess;
   return found ? EvaluateTrilinear(a, clamp(p, 0.0, 1.0)) : EvaluateCubic(straight, lambda);
 }
 #endif
@@ -390,50 +407,77 @@ bool SkipsEmptyCells()
 }
 
 #ifdef HV_ERROR_CONTROL
-// A segment through a curved cell, integrated along the true path where it needs it:
-// the straight path's cubic is compared with the field at the ray's midpoint (mapped
-// back by Newton; a straight path's deviation is largest about its middle); within
-// what the tolerance allows there, the straight cubic is integrated, otherwise the
-// segment is cut into as many parts as the difference needs (a straight path's error
-// falls with the square of the part's length), each the cubic through four points of
-// the ray mapped back to the cell (as for a collapsed cell, SegmentCubic).
-void IntegrateCurvedSegment(inout Ray r, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
-  float worldLength, vec4 straight, float a[8])
+// A segment through a curved cell, integrated along the true path where it needs it
+// (docs/error-control.md, section 4). The field at the ray's midpoint (mapped back by
+// Newton) is compared with the straight path's cubic: a straight path's deviation is
+// largest about its middle. Within what the tolerance allows there, the straight cubic
+// is integrated. Otherwise the cubic through four points of the ray mapped back to the
+// cell (as for a collapsed cell, SegmentCubic) is checked against that same midpoint,
+// a fifth point: within what is allowed it is integrated whole; if not, the segment is
+// cut into as many parts as the difference needs (an interpolating cubic's error falls
+// with the fourth power of the part's length; twice the midpoint's difference for the
+// largest between the nodes), each the cubic through four points of its own. The plan
+// gives the parts; the walk integrates them in one loop (one copy of the integration in
+// the shader: each copy of it costs llvmpipe time in every lane).
+struct TruePath
 {
-  vec3 ax[8];
-  TrilinearCoefficientsVec(c.X, ax);
-  float size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
-  float fEnd = EvaluateCubic(straight, 1.0);
-  float deviation = abs(FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, 0.5, straight) - EvaluateCubic(straight, 0.5));
-  float L = (t1 - t0) * worldLength;
+  int Parts;
+  vec4 Cubic; // the straight or whole cubic for one part
+  vec3 AX[8]; // the cell's trilinear map, for parts
+  float Size;
+  vec3 Bend; // the true path's parametric point at the middle less the straight one's
+  float FStart; // the field at the start of the next part
+};
+
+vec4 CubicOnRay(TruePath path, float a[8], vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, vec4 straight,
+  float l0, float l1, float f1)
+{
+  float samples[4];
+  samples[0] = path.FStart;
+  vec3 p;
+  samples[1] = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, mix(l0, l1, 1.0 / 3.0), straight, path.Bend, p);
+  samples[2] = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, mix(l0, l1, 2.0 / 3.0), straight, path.Bend, p);
+  samples[3] = f1;
+  return CubicThroughSamples(samples);
+}
+
+TruePath PlanTruePath(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, float L, vec4 straight,
+  float a[8], float frontTransmittance)
+{
+  TruePath path;
+  path.Parts = 1;
+  path.Cubic = straight;
+  TrilinearCoefficientsVec(c.X, path.AX);
+  path.Size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
+  path.FStart = straight.x;
+  vec3 middle;
+  float fMiddle = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, 0.5, straight, vec3(0.0), middle);
+  path.Bend = middle - mix(p0, p1, 0.5);
   float allowed = AllowedScalarDeviation(
-    PieceBudget(ErrorPerLength, 0.0, L, 0.0, r.Acc.Transmittance), L, CurvedSensitivity);
-  int parts = int(min(ceil(sqrt(deviation / allowed)), float(kMaxCurvedParts)));
-  if (parts <= 1)
+    PieceBudget(ErrorPerLength, 0.0, L, 0.0, frontTransmittance), L, CurvedSensitivity);
+  if (abs(fMiddle - EvaluateCubic(straight, 0.5)) <= allowed)
   {
-    BlendSegment(r, straight, L); // straight enough
-    return;
+    return path; // straight enough
   }
-  float fStart = straight.x;
-#ifdef HV_SHADE
-  ShadedSegment whole = Shading;
-#endif
-  for (int k = 0; k < parts && r.Acc.Transmittance > MinimumTransmittance; ++k)
-  {
-    float l0 = float(k) / float(parts);
-    float l1 = float(k + 1) / float(parts);
-#ifdef HV_SHADE
-    ShadePart(whole, l0, l1);
-#endif
-    float samples[4];
-    samples[0] = fStart;
-    samples[1] = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, mix(l0, l1, 1.0 / 3.0), straight);
-    samples[2] = FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, mix(l0, l1, 2.0 / 3.0), straight);
-    samples[3] = k + 1 == parts ? fEnd : FieldOnRay(a, ax, size, o, d, t0, t1, p0, p1, l1, straight);
-    FrontTransmittance = r.Acc.Transmittance;
-    BlendSegment(r, CubicThroughSamples(samples), L / float(parts));
-    fStart = samples[3];
-  }
+  path.Cubic = CubicOnRay(path, a, o, d, t0, t1, p0, p1, straight, 0.0, 1.0, EvaluateCubic(straight, 1.0));
+  float residual = 2.0 * abs(fMiddle - EvaluateCubic(path.Cubic, 0.5));
+  path.Parts = int(min(ceil(sqrt(sqrt(residual / allowed))), float(kMaxCurvedParts)));
+  path.Parts = max(path.Parts, 1);
+  return path;
+}
+
+// Part k of the planned path (one of several): the cubic through its own four points.
+vec4 TruePathPart(inout TruePath path, int k, float a[8], vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
+  vec4 straight)
+{
+  float l0 = float(k) / float(path.Parts);
+  float l1 = float(k + 1) / float(path.Parts);
+  vec3 p;
+  float fNext = k + 1 == path.Parts ? EvaluateCubic(straight, 1.0)
+                                    : FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, l1, straight, path.Bend, p);
+  vec4 cubic = CubicOnRay(path, a, o, d, t0, t1, p0, p1, straight, l0, l1, fNext);
+  path.FStart = fNext;
+  return cubic;
 }
 #endif
 
@@ -561,17 +605,33 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
 #ifdef HV_SHADE
     BeginShadedSegment(c, field, o, d, t0, t1, p0, p1);
 #endif
+    float L = (t1 - t0) * worldLength;
 #ifdef HV_ERROR_CONTROL
-    FrontTransmittance = r.Acc.Transmittance;
-    if (CellScalars == 0 && !c.Collapsed && CellIsCurved(cell))
+    TruePath path;
+    path.Parts = 1;
+    path.Cubic = cubic;
+    if (CellScalars == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
     {
-      IntegrateCurvedSegment(r, c, o, d, t0, t1, p0, p1, worldLength, cubic, field);
+      path = PlanTruePath(c, o, d, t0, t1, p0, p1, L, cubic, field, r.Acc.Transmittance);
     }
-    else
+#ifdef HV_SHADE
+    ShadedSegment whole = Shading;
 #endif
+    for (int k = 0; k < path.Parts && (k == 0 || r.Acc.Transmittance > MinimumTransmittance); ++k)
     {
-      BlendSegment(r, cubic, (t1 - t0) * worldLength);
+      if (path.Parts > 1)
+      {
+        path.Cubic = TruePathPart(path, k, field, o, d, t0, t1, p0, p1, cubic);
+#ifdef HV_SHADE
+        ShadePart(whole, float(k) / float(path.Parts), float(k + 1) / float(path.Parts));
+#endif
+      }
+      FrontTransmittance = r.Acc.Transmittance;
+      BlendSegment(r, path.Cubic, L / float(path.Parts));
     }
+#else
+    BlendSegment(r, cubic, L);
+#endif
   }
   if (clipped || r.Acc.Transmittance <= MinimumTransmittance)
   {
@@ -776,6 +836,7 @@ void main()
   atomicAdd(Counters[HV_COUNTER_PATCH_TESTS], ProfilePatchTests);
   atomicAdd(Counters[HV_COUNTER_TRANSFER_FUNCTION_READS], ProfileNodeReads);
   atomicAdd(Counters[HV_COUNTER_PSI_TABLE_READS], ProfilePsiReads);
+  atomicAdd(Counters[HV_COUNTER_MAPPED_POINTS], ProfileMappedPoints);
   if (Resuming == 0 && head != 0u)
   {
     atomicAdd(Counters[HV_COUNTER_COVERED_PIXELS], 1u);

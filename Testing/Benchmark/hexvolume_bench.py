@@ -459,7 +459,7 @@ PROFILE_GETTERS = {
     "crossings": "GetLastNumberOfCrossings", "covered_pixels": "GetLastNumberOfCoveredPixels",
     "cell_segments": "GetLastNumberOfCellSegments", "pieces": "GetLastNumberOfIntegratedPieces",
     "patch_tests": "GetLastNumberOfPatchTests", "tf_reads": "GetLastNumberOfTransferFunctionReads",
-    "psi_reads": "GetLastNumberOfPsiTableReads"}
+    "psi_reads": "GetLastNumberOfPsiTableReads", "mapped_points": "GetLastNumberOfMappedPoints"}
 # The rows the profile series profiles when --methods does not choose them.
 PROFILE_METHODS = ("hex-adaptive", "hex-quadrature-4", "tet5")
 
@@ -502,7 +502,7 @@ def measure_profile(stage, grid, array, prop, make, frames):
     # Times: the median; counts: the lower median, a count one of the frames had.
     row.update({k: statistics.median(v) if k.endswith("_s") else statistics.median_low(v) for k, v in values.items()})
     if not row["patch_tests"]:
-        for key in ("pieces", "patch_tests", "tf_reads", "psi_reads"):
+        for key in ("pieces", "patch_tests", "tf_reads", "psi_reads", "mapped_points"):
             row[key] = ""  # not counted by this resolve (the tetrahedral one)
     row["covered_source"] = "counted"
     if count_lit:
@@ -515,7 +515,7 @@ def measure_profile(stage, grid, array, prop, make, frames):
     row["segments_per_pixel"] = per("cell_segments", "covered_pixels")
     row["resolve_us_per_pixel"] = per("resolve_s", "covered_pixels", 1e6)
     row["resolve_ns_per_segment"] = per("resolve_s", "cell_segments", 1e9)
-    for key in ("pieces", "patch_tests", "tf_reads", "psi_reads"):
+    for key in ("pieces", "patch_tests", "tf_reads", "psi_reads", "mapped_points"):
         row[key + "_per_segment"] = per(key, "cell_segments")
     row["lost_rays"] = stats().get("lost_rays", 0)
     row["errors"] = len(errors)
@@ -594,6 +594,7 @@ def measure_tolerance(stage, grid, array, prop, order, tolerance, frames, refere
     stage.render()
     row["pieces"] = mapper.GetLastNumberOfIntegratedPieces()
     row["pieces_per_segment"] = row["pieces"] / max(mapper.GetLastNumberOfCellSegments(), 1)
+    row["mapped_points"] = mapper.GetLastNumberOfMappedPoints()
     row["curved_cells"] = mapper.GetNumberOfCurvedCells()
     row["tolerance"] = tolerance
     row["tolerance_255"] = 255.0 * tolerance
@@ -752,9 +753,9 @@ COLUMNS = ["series", "dataset", "cells", "grid", "method", "family", "size", "pr
            "view", "step_limit_hits", "rescued_steps", "truncated_pixels",
            # profile series
            "passes_s", "boundary_s", "resolve_s", "composite_s", "dispatches", "crossings", "covered_pixels",
-           "covered_source", "pieces", "patch_tests", "tf_reads", "psi_reads", "segments_per_pixel",
+           "covered_source", "pieces", "patch_tests", "tf_reads", "psi_reads", "mapped_points", "segments_per_pixel",
            "resolve_us_per_pixel", "resolve_ns_per_segment", "pieces_per_segment", "patch_tests_per_segment",
-           "tf_reads_per_segment", "psi_reads_per_segment",
+           "tf_reads_per_segment", "psi_reads_per_segment", "mapped_points_per_segment",
            # interactive series
            "still_frame_s", "interactive_frame_s", "update_rate", "image_sample_distance",
            "still_image_sample_distance"]
@@ -1076,10 +1077,10 @@ def write_markdown(path, rows, tables, header, target_lines, plots):
             out += ["vtkHexahedralRayCastMapper::SetErrorTolerance (docs/error-control.md): tolerance_255 is the "
                     "requested error per pixel and channel (/255; 0: the fixed rule and whole chords), bound_255 "
                     "what the 8-bit comparison may show (requested + 1/255 of rounding); pieces: (sub-)pieces "
-                    "integrated in the first view (profile switch), curved_cells: cells marked for the true "
-                    "parametric path.", ""]
+                    "integrated in the first view (profile switch), mapped_points: ray points mapped back into "
+                    "curved cells by Newton there, curved_cells: cells marked for the true parametric path.", ""]
             cols = ["dataset", "cells", "method", "size", "tolerance_255", "median_frame_s", "rmse", "max_error",
-                    "bound_255", "pieces", "pieces_per_segment", "curved_cells", "errors"]
+                    "bound_255", "pieces", "pieces_per_segment", "mapped_points", "curved_cells", "errors"]
         elif series != "accuracy":
             cols = ["dataset", "cells", "method", "size", "first_frame_s", "median_frame_s", "cell_segments",
                     "bytes_total", "rss_mib", "errors"]
