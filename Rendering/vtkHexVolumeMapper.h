@@ -91,8 +91,8 @@ public:
   ///@{
   /**
    * For the hexahedral methods: the absolute error allowed per pixel and channel of the
-   * premultiplied RGBA image, 0..0.1 (default 0: the fixed rule and whole chords; 1/512
-   * is half an 8-bit step).
+   * premultiplied RGBA image, 0..0.1 (default 1/512, half an 8-bit step; 0: the fixed
+   * rule and whole chords).
    * See vtkHexahedralRayCastMapper::SetErrorTolerance.
    */
   vtkSetClampMacro(ErrorTolerance, double, 0.0, 0.1);
@@ -220,7 +220,7 @@ protected:
 
   int Method = QUADRATURE;
   int QuadratureOrder = 4;
-  double ErrorTolerance = 0.0;
+  double ErrorTolerance = 1.0 / 512.0;
   double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
   int SampleDimensions[3] = { 128, 128, 128 };
   double SampleDistance = 0.0;

@@ -81,9 +81,9 @@ public:
   ///@{
   /**
    * The absolute error allowed per pixel and channel of the premultiplied RGBA image
-   * (the reference renderer's meaning; 1/512 is half an 8-bit step). Default 0: the fixed
-   * rule, whole chords, as before the tolerance existed (error control costs 2-5x the
-   * time on llvmpipe at 1/512; docs/error-control.md, section 5). With a
+   * (the reference renderer's meaning). Default 1/512, half an 8-bit step (error control
+   * costs 1.2-1.5x the time of tolerance 0 on llvmpipe there; docs/error-control.md,
+   * section 5); 0: the fixed rule, whole chords, as before the tolerance existed. With a
    * tolerance, the resolve is compiled with error control (docs/error-control.md): the
    * adaptive method cuts each piece until its chords are close enough to the cubic,
    * quadrature halves its sub-pieces until successive results agree, both spending the
@@ -142,7 +142,7 @@ protected:
 
   int IntegrationMethod = QUADRATURE;
   int QuadratureOrder = 4;
-  double ErrorTolerance = 0.0;
+  double ErrorTolerance = 1.0 / 512.0;
   double AverageIPScalarRange[2] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MAX };
 
   class Internals;

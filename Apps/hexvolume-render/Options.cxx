@@ -206,7 +206,7 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
       } },
     { "--error-tolerance", nullptr, "E",
       "error allowed per pixel and channel of the hexahedral methods, 0..0.1\n"
-      "(default 0: fixed quadrature order, whole chords; half an 8-bit step: 0.001953125)",
+      "(default 0.001953125, half an 8-bit step; 0: fixed quadrature order, whole chords)",
       [&o](Value a, Value v) {
         o.ErrorTolerance = hexvolume::ParseNumber(a, v);
         if (!(o.ErrorTolerance >= 0.0 && o.ErrorTolerance <= 0.1))

@@ -16,7 +16,7 @@ struct Options
   std::string Array;
   std::string Method = "quadrature";
   int Order = 4;
-  double ErrorTolerance = 0.0;
+  double ErrorTolerance = 1.0 / 512.0;
   long long MaximumBufferSize = 0; // 0: the GL limit
   std::string BlendMode = "composite"; // a vtkHexVolumeMapper::GetBlendModeName()
   std::vector<double> IsoValues;       // --iso-values (isosurface)

@@ -1342,9 +1342,11 @@ def main():
                       flush=True)
 
     command = "scripts/bench " + " ".join(sys.argv[1:])
-    header = ("Benchmark: `%s` at commit %s, %s, OpenGL renderer: %s, %d CPU cores, %.0f s."
+    header = ("Benchmark: `%s` at commit %s, %s, OpenGL renderer: %s, %d CPU cores, %.0f s; the hexahedral "
+              "methods at their default error tolerance %.6g/255 where a series does not set one."
               % (command.strip(), git_commit(), time.strftime("%Y-%m-%d"), stage.renderer_string(),
-                 os.cpu_count() or 0, time.perf_counter() - started))
+                 os.cpu_count() or 0, time.perf_counter() - started,
+                 255.0 * hexvolume.vtkHexahedralRayCastMapper().GetErrorTolerance()))
     write_csv(os.path.join(args.output, "results.csv"), rows)
     plots = plot(args.output, rows)
     target_lines = targets(rows, tables)
