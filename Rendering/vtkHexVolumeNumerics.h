@@ -541,6 +541,24 @@ struct HEXVOLUME_EXPORT GaussLegendreRule
 constexpr int kMaxQuadratureOrder = 16;
 HEXVOLUME_EXPORT const GaussLegendreRule& GetGaussLegendreRule(int n);
 
+/// The optical depth from the front of a piece to x (x = lambda - la), e the extinction's
+/// coefficients in x: L times the integral of the cubic e (exact).
+template <typename T>
+inline T DepthTo(const T e[4], T x, T L)
+{
+  return L * x * (e[0] + x * (e[1] / T(2) + x * (e[2] / T(3) + x * e[3] / T(4))));
+}
+
+/// The extinction along the piece from la, in x = lambda - la: e0 + e1 x + e2 x^2 + e3 x^3.
+template <typename T>
+inline void ExtinctionCoefficients(const T g[4], const IntervalLinear<T>& tfi, T e[4])
+{
+  e[0] = tfi.TauBase + tfi.TauSlope * (g[0] - tfi.ScalarBase);
+  e[1] = tfi.TauSlope * g[1];
+  e[2] = tfi.TauSlope * g[2];
+  e[3] = tfi.TauSlope * g[3];
+}
+
 /// The colour of the n-point rule over a piece of parameter length h, x = lambda - la:
 /// g the cubic and e the extinction's coefficients in x (times L for depth).
 template <typename T>
@@ -553,7 +571,7 @@ inline Vec3<T> QuadratureColor(const T g[4], const T e[4], T h, T L, const Inter
     const T x = T(0.5) * h * (nodes[i] + T(1));
     const T s = EvaluateCubic(g, x);
     const T tau = std::max(e[0] + x * (e[1] + x * (e[2] + x * e[3])), T(0));
-    const T depthToX = L * x * (e[0] + x * (e[1] / T(2) + x * (e[2] / T(3) + x * e[3] / T(4))));
+    const T depthToX = DepthTo(e, x, L);
     color += (T(0.5) * h * L * weights[i] * tau * std::exp(-std::max(depthToX, T(0)))) * tfi.Kappa(s);
   }
   return color;
@@ -590,11 +608,9 @@ inline PieceResult<T> IntegrateSubPieceQuadrature(const T c[4], T la, T lb, T L,
   }
   T g[4];
   ShiftCubic(c, la, g);
-  // tau along the piece in x = lambda - la: e0 + e1 x + e2 x^2 + e3 x^3 (times L for depth).
-  const T e[4] = { tfi.TauBase + tfi.TauSlope * (g[0] - tfi.ScalarBase), tfi.TauSlope * g[1], tfi.TauSlope * g[2],
-    tfi.TauSlope * g[3] };
-  const T depth = L * h * (e[0] + h * (e[1] / T(2) + h * (e[2] / T(3) + h * e[3] / T(4))));
-  result.Transmittance = std::exp(-std::max(depth, T(0)));
+  T e[4];
+  ExtinctionCoefficients(g, tfi, e);
+  result.Transmittance = std::exp(-std::max(DepthTo(e, h, L), T(0)));
   if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
   {
     return result; // zero extinction: no emission, no quadrature
@@ -743,12 +759,55 @@ inline int ChordSubPieces(const T c[4], T la, T lb, T allowed)
   return n > T(1) ? static_cast<int>(std::min(n, T(kMaxControlledSubPieces))) : 1;
 }
 
+/// The piece's transmittance from its exact optical depth.
+template <typename T>
+inline T PieceTransmittance(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi)
+{
+  T g[4], e[4];
+  ShiftCubic(c, la, g);
+  ExtinctionCoefficients(g, tfi, e);
+  return std::exp(-std::max(DepthTo(e, lb - la, L), T(0)));
+}
+
 /**
- * Quadrature to a budget: the piece is integrated on its depth-limited sub-pieces with
- * the n-point rule and, as an estimate, with the rule of `estimateOrder` < n points
- * (half the order): if the two agree within the budget (`lengthBudget`, the share spread
- * along the ray, plus `errorPerOpacity` times the piece's opacity), the n-point result is kept (the
- * lower order's error bounds it). Otherwise the sub-pieces are halved until two
+ * A bound on the colour error of the n-point rule (n >= 4; infinite otherwise) on
+ * `count` equal sub-pieces of the monotone piece [la, lb] (docs/error-control.md,
+ * section 3). On a sub-piece of parameter length h the integrand is
+ * F = L tau kappa exp(-D), D the depth from its front; q = L tau kappa (1 - L tau_0 x) has
+ * degree 7 (tau and kappa are cubics in x), so the rule integrates q exactly, and its
+ * weights are positive and sum to h: the error is at most 2 h max|F - q|. With d the
+ * sub-piece's largest depth L tau_max h and D = L tau_0 x + r, |r| <= L |tau_b - tau_a| h
+ * (tau is monotone over the piece), |exp(-D) - (1 - L tau_0 x)| <= d^2 / 2 + |r|, so each
+ * sub-piece is off by at most 2 d kappa_max (d^2 / 2 + L |tau_b - tau_a| h). Thin pieces
+ * need no estimate under a loose tolerance.
+ */
+template <typename T>
+inline T QuadratureErrorBound(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi, int count, int n)
+{
+  if (n < 4)
+  {
+    return std::numeric_limits<T>::infinity();
+  }
+  const T sa = EvaluateCubic(c, la);
+  const T sb = EvaluateCubic(c, lb);
+  const T tauA = std::max(tfi.Tau(sa), T(0));
+  const T tauB = std::max(tfi.Tau(sb), T(0));
+  const Vec3<T> kA = tfi.Kappa(sa);
+  const Vec3<T> kB = tfi.Kappa(sb);
+  const T kappaMax = std::max(std::max(std::max(kA.x, kA.y), kA.z), std::max(std::max(kB.x, kB.y), kB.z));
+  const T h = (lb - la) / T(count);
+  const T d = L * std::max(tauA, tauB) * h;
+  const T drift = L * std::abs(tauB - tauA) * h;
+  return T(count) * T(2) * d * kappaMax * (T(0.5) * d * d + drift);
+}
+
+/**
+ * Quadrature to a budget (`lengthBudget`, the share spread along the ray, plus
+ * `errorPerOpacity` times the piece's opacity): where QuadratureErrorBound is within it,
+ * the piece is integrated on its depth-limited sub-pieces with the n-point rule alone;
+ * otherwise also with the rule of `estimateOrder` < n points (half the order), and if
+ * the two agree within the budget, the n-point result is kept (the lower order's error
+ * bounds it). Otherwise the sub-pieces are halved until two
  * successive results are within `budget` (the finer is kept), at most
  * kMaxQuadratureRefinements times.
  */
@@ -762,7 +821,10 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
     return PieceResult<T>();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
-  const bool estimated = estimateOrder < n;
+  // The optical depth is exact, so the opacity share of the budget is known before.
+  const T budget = lengthBudget + errorPerOpacity * (T(1) - PieceTransmittance(c, la, lb, L, tfi));
+  const bool bounded = QuadratureErrorBound(c, la, lb, L, tfi, count, n) <= budget;
+  const bool estimated = !bounded && estimateOrder < n;
   const QuadratureRule<T> rule{ estimateOrder, estimateNodes, estimateWeights };
   PieceResult<T> estimate;
   PieceResult<T> result = IntegrateSubPiecesQuadrature(
@@ -771,10 +833,8 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
   {
     return result;
   }
-  // The optical depth is exact, so the opacity share of the budget is known here.
-  const T budget = lengthBudget + errorPerOpacity * (T(1) - result.Transmittance);
   estimate.Transmittance = result.Transmittance;
-  if (estimated && PieceDifference(result, estimate) <= budget)
+  if (bounded || (estimated && PieceDifference(result, estimate) <= budget))
   {
     return result;
   }

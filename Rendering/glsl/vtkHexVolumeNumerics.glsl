@@ -604,6 +604,19 @@ void CompositeFrontToBack(inout PieceResult front, PieceResult back)
   front.Transmittance *= back.Transmittance;
 }
 
+// The optical depth from the front of a piece to x (x = lambda - la), e the extinction's
+// coefficients in x: L times the integral of the cubic e (exact).
+float DepthTo(vec4 e, float x, float L)
+{
+  return L * x * (e.x + x * (e.y / 2.0 + x * (e.z / 3.0 + x * e.w / 4.0)));
+}
+
+// The extinction along the piece from la, in x = lambda - la: e.x + e.y x + e.z x^2 + e.w x^3.
+vec4 ExtinctionCoefficients(vec4 g, IntervalLinear tfi)
+{
+  return vec4(tfi.TauBase + tfi.TauSlope * (g.x - tfi.ScalarBase), tfi.TauSlope * g.yzw);
+}
+
 // The colour of one Gauss-Legendre rule over a piece of parameter length h, x = lambda
 // - la: the compiled order's, or (estimate) the rule of half the order; g the cubic and
 // e the extinction's coefficients in x (times L for depth).
@@ -619,7 +632,7 @@ vec3 QuadratureColor(vec4 g, vec4 e, float la, float h, float L, IntervalLinear 
     float x = 0.5 * h * ((estimate ? EstimateNodes[i] : QuadratureNodes[i]) + 1.0);
     float s = EvaluateCubic(g, x);
     float tau = max(e.x + x * (e.y + x * (e.z + x * e.w)), 0.0);
-    float depthToX = L * x * (e.x + x * (e.y / 2.0 + x * (e.z / 3.0 + x * e.w / 4.0)));
+    float depthToX = DepthTo(e, x, L);
     float weight = estimate ? EstimateWeights[i] : QuadratureWeights[i];
     color += (0.5 * h * L * weight * tau * exp(-max(depthToX, 0.0))) * ShadedKappa(IntervalKappa(tfi, s), la + x);
   }
@@ -641,9 +654,8 @@ PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, Int
     return result;
   }
   vec4 g = ShiftCubic(c, la);
-  vec4 e = vec4(tfi.TauBase + tfi.TauSlope * (g.x - tfi.ScalarBase), tfi.TauSlope * g.yzw);
-  float depth = L * h * (e.x + h * (e.y / 2.0 + h * (e.z / 3.0 + h * e.w / 4.0)));
-  result.Transmittance = exp(-max(depth, 0.0));
+  vec4 e = ExtinctionCoefficients(g, tfi);
+  result.Transmittance = exp(-max(DepthTo(e, h, L), 0.0));
   if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
   {
 #ifdef HV_PROFILE
@@ -798,6 +810,33 @@ int ChordSubPieces(vec4 c, float la, float lb, float allowed)
   return n > 1.0 ? int(min(n, float(kMaxControlledSubPieces))) : 1;
 }
 
+float PieceTransmittance(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  return exp(-max(DepthTo(ExtinctionCoefficients(ShiftCubic(c, la), tfi), lb - la, L), 0.0));
+}
+
+// The C++ QuadratureErrorBound: the rule's colour error over the piece's `count`
+// sub-pieces, for order 4 or more. Shaded colours are not the interval's linear kappa:
+// no bound there (the estimate decides).
+float QuadratureErrorBound(vec4 c, float la, float lb, float L, IntervalLinear tfi, int count)
+{
+#if defined(HV_SHADE) || HV_QUADRATURE_ORDER < 4
+  return 1e30;
+#else
+  float sa = EvaluateCubic(c, la);
+  float sb = EvaluateCubic(c, lb);
+  float tauA = max(IntervalTau(tfi, sa), 0.0);
+  float tauB = max(IntervalTau(tfi, sb), 0.0);
+  vec3 kA = IntervalKappa(tfi, sa);
+  vec3 kB = IntervalKappa(tfi, sb);
+  float kappaMax = max(max(max(kA.x, kA.y), kA.z), max(max(kB.x, kB.y), kB.z));
+  float h = (lb - la) / float(count);
+  float d = L * max(tauA, tauB) * h;
+  float drift = L * abs(tauB - tauA) * h;
+  return float(count) * 2.0 * d * kappaMax * (0.5 * d * d + drift);
+#endif
+}
+
 PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float L, IntervalLinear tfi,
   float lengthBudget, float errorPerOpacity)
 {
@@ -806,16 +845,17 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
     return EmptyPiece();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi);
-  bool estimated = HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER;
+  float budget = lengthBudget + errorPerOpacity * (1.0 - PieceTransmittance(c, la, lb, L, tfi));
+  bool bounded = QuadratureErrorBound(c, la, lb, L, tfi, count) <= budget;
+  bool estimated = !bounded && HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER;
   PieceResult estimate;
   PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimated, estimate.Color);
   if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
   {
     return result;
   }
-  float budget = lengthBudget + errorPerOpacity * (1.0 - result.Transmittance);
   estimate.Transmittance = result.Transmittance;
-  if (estimated && PieceDifference(result, estimate) <= budget)
+  if (bounded || (estimated && PieceDifference(result, estimate) <= budget))
   {
     return result;
   }
