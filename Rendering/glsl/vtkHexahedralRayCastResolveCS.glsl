@@ -101,7 +101,7 @@ float CellCurvature(uint cell)
 }
 
 // Whether a segment of world length L through the cell needs the true path for the
-// ray's budget there (the length share, as IntegrateCurvedSegment's test).
+// ray's budget there (the length share, as PlanTruePath's test).
 bool SegmentNeedsTruePath(uint cell, float L, float frontTransmittance)
 {
   float curvature = CellCurvature(cell);
