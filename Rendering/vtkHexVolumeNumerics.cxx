@@ -75,6 +75,12 @@ GaussLegendreRule::GaussLegendreRule(int n)
   }
 }
 
+double GaussLegendreErrorFactor(int n)
+{
+  const double m = double(std::max(n, 1));
+  return std::exp(4.0 * std::lgamma(m + 1.0) - std::log(2.0 * m + 1.0) - 2.0 * std::lgamma(2.0 * m + 1.0));
+}
+
 const GaussLegendreRule& GetGaussLegendreRule(int n)
 {
   static std::array<std::unique_ptr<GaussLegendreRule>, 65> rules;

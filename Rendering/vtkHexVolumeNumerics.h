@@ -769,36 +769,44 @@ inline T PieceTransmittance(const T c[4], T la, T lb, T L, const IntervalLinear<
   return std::exp(-std::max(DepthTo(e, lb - la, L), T(0)));
 }
 
+/// (n!)^4 / ((2n + 1) ((2n)!)^2): the n-point Gauss-Legendre rule's error on [0, h] is
+/// at most h M times this, M the integrand's largest modulus on the complex disk of
+/// radius h about any point of [0, h] (QuadratureErrorBound).
+HEXVOLUME_EXPORT double GaussLegendreErrorFactor(int n);
+
 /**
- * A bound on the colour error of the n-point rule (n >= 4; infinite otherwise) on
- * `count` equal sub-pieces of the monotone piece [la, lb] (docs/error-control.md,
- * section 3). On a sub-piece of parameter length h the integrand is
- * F = L tau kappa exp(-D), D the depth from its front; q = L tau kappa (1 - L tau_0 x) has
- * degree 7 (tau and kappa are cubics in x), so the rule integrates q exactly, and its
- * weights are positive and sum to h: the error is at most 2 h max|F - q|. With d the
- * sub-piece's largest depth L tau_max h and D = L tau_0 x + r, |r| <= L |tau_b - tau_a| h
- * (tau is monotone over the piece), |exp(-D) - (1 - L tau_0 x)| <= d^2 / 2 + |r|, so each
- * sub-piece is off by at most 2 d kappa_max (d^2 / 2 + L |tau_b - tau_a| h). Thin pieces
- * need no estimate under a loose tolerance.
+ * A bound on the colour error of the n-point rule on `count` equal sub-pieces of the
+ * monotone piece [la, lb] (docs/error-control.md, section 3), `factor` being
+ * GaussLegendreErrorFactor(n). The rule's error on a sub-piece of length h is
+ * h^(2n+1) (n!)^4 / ((2n+1) ((2n)!)^3) |F^(2n)| somewhere in it, and by Cauchy's estimate
+ * |F^(2n)| <= (2n)! M / rho^(2n) with M the modulus of F = L tau kappa exp(-D) on the
+ * disk of radius rho about that point. In x = lambda - la, tau, kappa and the depth D are
+ * polynomials (ExtinctionCoefficients, the cubic's shift), so on |z| <= R their moduli are
+ * at most those of their coefficients' absolute values at R (|exp(-D)| <= exp(|D|)); every
+ * sub-piece's disk lies within R = (lb - la) + rho. Taken with rho = h and with rho = 2h
+ * (4^n times the factor's reach), the smaller; summed over the sub-pieces.
  */
 template <typename T>
-inline T QuadratureErrorBound(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi, int count, int n)
+inline T QuadratureErrorBound(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi, int count, int n,
+  T factor)
 {
-  if (n < 4)
-  {
-    return std::numeric_limits<T>::infinity();
-  }
-  const T sa = EvaluateCubic(c, la);
-  const T sb = EvaluateCubic(c, lb);
-  const T tauA = std::max(tfi.Tau(sa), T(0));
-  const T tauB = std::max(tfi.Tau(sb), T(0));
-  const Vec3<T> kA = tfi.Kappa(sa);
-  const Vec3<T> kB = tfi.Kappa(sb);
-  const T kappaMax = std::max(std::max(std::max(kA.x, kA.y), kA.z), std::max(std::max(kB.x, kB.y), kB.z));
+  T g[4], e[4];
+  ShiftCubic(c, la, g);
+  ExtinctionCoefficients(g, tfi, e);
+  const T absE[4] = { std::abs(e[0]), std::abs(e[1]), std::abs(e[2]), std::abs(e[3]) };
+  const Vec3<T> k0 = tfi.Kappa(g[0]);
   const T h = (lb - la) / T(count);
-  const T d = L * std::max(tauA, tauB) * h;
-  const T drift = L * std::abs(tauB - tauA) * h;
-  return T(count) * T(2) * d * kappaMax * (T(0.5) * d * d + drift);
+  auto majorant = [&](T R) {
+    const T sHat = R * (std::abs(g[1]) + R * (std::abs(g[2]) + R * std::abs(g[3])));
+    const T tauHat = absE[0] + R * (absE[1] + R * (absE[2] + R * absE[3]));
+    const T kappaHat = std::max(std::max(std::abs(k0.x) + std::abs(tfi.KappaSlope.x) * sHat,
+                                  std::abs(k0.y) + std::abs(tfi.KappaSlope.y) * sHat),
+      std::abs(k0.z) + std::abs(tfi.KappaSlope.z) * sHat);
+    return L * tauHat * kappaHat * std::exp(DepthTo(absE, R, L));
+  };
+  const T nearDisk = majorant(lb - la + h);
+  const T farDisk = majorant(lb - la + T(2) * h) / std::pow(T(4), T(n));
+  return T(count) * h * factor * std::min(nearDisk, farDisk);
 }
 
 /**
@@ -823,7 +831,7 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
   int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
   // The optical depth is exact, so the opacity share of the budget is known before.
   const T budget = lengthBudget + errorPerOpacity * (T(1) - PieceTransmittance(c, la, lb, L, tfi));
-  const bool bounded = QuadratureErrorBound(c, la, lb, L, tfi, count, n) <= budget;
+  const bool bounded = QuadratureErrorBound(c, la, lb, L, tfi, count, n, T(GaussLegendreErrorFactor(n))) <= budget;
   const bool estimated = !bounded && estimateOrder < n;
   const QuadratureRule<T> rule{ estimateOrder, estimateNodes, estimateWeights };
   PieceResult<T> estimate;

@@ -552,7 +552,9 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
     // Error control's estimate: the rule of half the order (vtkHexVolumeNumerics.h).
     const int estimateOrder = std::max(this->QuadratureOrder / 2, 1);
     const hvn::GaussLegendreRule& estimate = hvn::GetGaussLegendreRule(estimateOrder);
+    const double errorFactor = hvn::GaussLegendreErrorFactor(this->QuadratureOrder);
     d += Passes::Define("HV_ESTIMATE_ORDER", estimateOrder);
+    d += Passes::Define("HV_QUADRATURE_ERROR_FACTOR", RuleLiterals(&errorFactor, 1));
     d += Passes::Define("HV_ESTIMATE_NODES", RuleLiterals(estimate.Nodes.data(), estimateOrder));
     d += Passes::Define("HV_ESTIMATE_WEIGHTS", RuleLiterals(estimate.Weights.data(), estimateOrder));
   }

@@ -815,25 +815,27 @@ float PieceTransmittance(vec4 c, float la, float lb, float L, IntervalLinear tfi
   return exp(-max(DepthTo(ExtinctionCoefficients(ShiftCubic(c, la), tfi), lb - la, L), 0.0));
 }
 
-// The C++ QuadratureErrorBound: the rule's colour error over the piece's `count`
-// sub-pieces, for order 4 or more. Shaded colours are not the interval's linear kappa:
-// no bound there (the estimate decides).
+// The C++ QuadratureErrorBound (Cauchy's estimate of the rule's error on the piece's
+// `count` sub-pieces). Shaded colours are not the interval's linear kappa: no bound
+// there (the estimate decides).
 float QuadratureErrorBound(vec4 c, float la, float lb, float L, IntervalLinear tfi, int count)
 {
-#if defined(HV_SHADE) || HV_QUADRATURE_ORDER < 4
+#ifdef HV_SHADE
   return 1e30;
 #else
-  float sa = EvaluateCubic(c, la);
-  float sb = EvaluateCubic(c, lb);
-  float tauA = max(IntervalTau(tfi, sa), 0.0);
-  float tauB = max(IntervalTau(tfi, sb), 0.0);
-  vec3 kA = IntervalKappa(tfi, sa);
-  vec3 kB = IntervalKappa(tfi, sb);
-  float kappaMax = max(max(max(kA.x, kA.y), kA.z), max(max(kB.x, kB.y), kB.z));
+  vec4 g = ShiftCubic(c, la);
+  vec4 absE = abs(ExtinctionCoefficients(g, tfi));
+  vec3 k0 = IntervalKappa(tfi, g.x);
+  vec3 absSlope = abs(tfi.KappaSlope);
   float h = (lb - la) / float(count);
-  float d = L * max(tauA, tauB) * h;
-  float drift = L * abs(tauB - tauA) * h;
-  return float(count) * 2.0 * d * kappaMax * (0.5 * d * d + drift);
+  vec2 R = vec2(lb - la + h, lb - la + 2.0 * h); // the near and the far disk
+  vec2 sHat = R * (abs(g.y) + R * (abs(g.z) + R * abs(g.w)));
+  vec2 tauHat = absE.x + R * (absE.y + R * (absE.z + R * absE.w));
+  vec2 kappaHat = max(max(abs(k0.x) + absSlope.x * sHat, abs(k0.y) + absSlope.y * sHat), abs(k0.z) + absSlope.z * sHat);
+  vec2 depthHat = vec2(DepthTo(absE, R.x, L), DepthTo(absE, R.y, L));
+  vec2 majorant = L * tauHat * kappaHat * exp(depthHat);
+  return float(count) * h * HV_QUADRATURE_ERROR_FACTOR *
+    min(majorant.x, majorant.y / exp2(2.0 * float(HV_QUADRATURE_ORDER)));
 #endif
 }
 

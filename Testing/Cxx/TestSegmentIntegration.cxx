@@ -35,57 +35,62 @@ hvn::SegmentIntegrator<T> Quadrature(int n, std::vector<T>& nodes, std::vector<T
 }
 
 // QuadratureErrorBound holds: on random monotone pieces of random linear transfer
-// functions (depths 1e-4 to 2 per sub-piece), the 4-point rule's colour error against
-// the 16-point rule on 64 sub-pieces is within the bound; and the bound is not vacuous
-// (below 1e-6 on the thinnest pieces). Returns the number of failures.
-const double kLinear[4] = { 0.0, 1.0, 0.0, 0.0 };
-
+// functions (depths 1e-4 to 2 per sub-piece), the n-point rule's colour error (n = 2, 4,
+// 8) against the 16-point rule on 64 sub-pieces is within the bound; and the bound is
+// not vacuous (below 1e-6 of the colour on the thinnest pieces, at n = 4; 1e-13 is the
+// reference's own rounding). Returns the
+// number of failures.
 int CheckQuadratureErrorBound()
 {
-  const hvn::GaussLegendreRule& rule4 = hvn::GetGaussLegendreRule(4);
   const hvn::GaussLegendreRule& rule16 = hvn::GetGaussLegendreRule(16);
   std::srand(19);
   auto uniform = [](double lo, double hi) { return lo + (hi - lo) * (std::rand() / double(RAND_MAX)); };
   int failures = 0;
-  double tightest = 1.0, worstRatio = 0.0;
-  for (int trial = 0; trial < 2000; ++trial)
+  for (int n : { 2, 4, 8 })
   {
-    // A monotone cubic on [0, 1]: f' = a + b x + c x^2 >= 0 (a, c >= 0, b >= -2 sqrt(a c)).
-    const double a1 = uniform(0.0, 1.0), a3 = uniform(0.0, 1.0);
-    const double a2 = uniform(-2.0 * std::sqrt(a1 * a3), 1.0);
-    const double c[4] = { uniform(0.0, 0.2), a1, a2 / 2.0, a3 / 3.0 };
-    const double s1 = hvn::EvaluateCubic(c, 1.0);
-    hvn::IntervalLinear<double> tfi;
-    tfi.ScalarBase = c[0];
-    const double depthScale = std::pow(10.0, uniform(-4.0, std::log10(2.0)));
-    tfi.TauBase = uniform(0.0, 1.0) * depthScale;
-    tfi.TauSlope = uniform(-tfi.TauBase, depthScale) / std::max(s1 - c[0], 1e-9);
-    tfi.KappaBase = hvn::Vec3<double>(uniform(0.0, 1.0), uniform(0.0, 1.0), uniform(0.0, 1.0));
-    tfi.KappaSlope = (hvn::Vec3<double>(uniform(0.0, 1.0), uniform(0.0, 1.0), uniform(0.0, 1.0)) - tfi.KappaBase) /
-      std::max(s1 - c[0], 1e-9);
-    const double L = 1.0;
-    const int count = hvn::QuadratureSubPieces(c, 0.0, 1.0, L, tfi, 4);
-    const double bound = hvn::QuadratureErrorBound(c, 0.0, 1.0, L, tfi, count, 4);
-    const hvn::PieceResult<double> r4 =
-      hvn::IntegrateSubPiecesQuadrature(c, 0.0, 1.0, L, tfi, count, 4, rule4.Nodes.data(), rule4.Weights.data());
-    const hvn::PieceResult<double> r16 =
-      hvn::IntegrateSubPiecesQuadrature(c, 0.0, 1.0, L, tfi, 64, 16, rule16.Nodes.data(), rule16.Weights.data());
-    const double error = hvn::PieceDifference(r4, r16);
-    if (!(error <= bound + 1e-13))
+    const hvn::GaussLegendreRule& rule = hvn::GetGaussLegendreRule(n);
+    const double factor = hvn::GaussLegendreErrorFactor(n);
+    double tightest = 1.0, worstRatio = 0.0;
+    for (int trial = 0; trial < 2000; ++trial)
+    {
+      // A monotone cubic on [0, 1]: f' = a + b x + c x^2 >= 0 (a, c >= 0, b >= -2 sqrt(a c)).
+      const double a1 = uniform(0.0, 1.0), a3 = uniform(0.0, 1.0);
+      const double a2 = uniform(-2.0 * std::sqrt(a1 * a3), 1.0);
+      const double c[4] = { uniform(0.0, 0.2), a1, a2 / 2.0, a3 / 3.0 };
+      const double s1 = hvn::EvaluateCubic(c, 1.0);
+      hvn::IntervalLinear<double> tfi;
+      tfi.ScalarBase = c[0];
+      const double depthScale = std::pow(10.0, uniform(-4.0, std::log10(2.0)));
+      tfi.TauBase = uniform(0.0, 1.0) * depthScale;
+      tfi.TauSlope = uniform(-tfi.TauBase, depthScale) / std::max(s1 - c[0], 1e-9);
+      tfi.KappaBase = hvn::Vec3<double>(uniform(0.0, 1.0), uniform(0.0, 1.0), uniform(0.0, 1.0));
+      tfi.KappaSlope = (hvn::Vec3<double>(uniform(0.0, 1.0), uniform(0.0, 1.0), uniform(0.0, 1.0)) - tfi.KappaBase) /
+        std::max(s1 - c[0], 1e-9);
+      const double L = 1.0;
+      const int count = hvn::QuadratureSubPieces(c, 0.0, 1.0, L, tfi, n);
+      const double bound = hvn::QuadratureErrorBound(c, 0.0, 1.0, L, tfi, count, n, factor);
+      const hvn::PieceResult<double> r =
+        hvn::IntegrateSubPiecesQuadrature(c, 0.0, 1.0, L, tfi, count, n, rule.Nodes.data(), rule.Weights.data());
+      const hvn::PieceResult<double> r16 =
+        hvn::IntegrateSubPiecesQuadrature(c, 0.0, 1.0, L, tfi, 64, 16, rule16.Nodes.data(), rule16.Weights.data());
+      const double error = hvn::PieceDifference(r, r16);
+      if (!(error <= bound + 1e-13))
+      {
+        ++failures;
+        std::cerr << "QuadratureErrorBound, n = " << n << ", trial " << trial << ": error " << error << " > bound "
+                  << bound << "\n";
+      }
+      const double colour = std::max(std::max(r16.Color.x, r16.Color.y), r16.Color.z);
+      tightest = std::min(tightest, colour > 0.0 ? bound / colour : 1.0);
+      worstRatio = std::max(worstRatio, error / (bound + 1e-13));
+    }
+    std::cout << "QuadratureErrorBound, n = " << n << ": 2000 pieces, largest error / (bound + 1e-13) " << worstRatio
+              << ", smallest bound / colour " << tightest << "\n";
+    if (n == 4 && !(tightest < 1e-6))
     {
       ++failures;
-      std::cerr << "QuadratureErrorBound: trial " << trial << ": error " << error << " > bound " << bound << "\n";
+      std::cerr << "QuadratureErrorBound: vacuous at n = 4 (smallest bound / colour " << tightest << ")\n";
     }
-    tightest = std::min(tightest, bound);
-    worstRatio = std::max(worstRatio, bound > 0.0 ? error / bound : 0.0);
-  }
-  std::cout << "QuadratureErrorBound: 2000 pieces, largest error / bound " << worstRatio << ", smallest bound "
-            << tightest << "\n";
-  if (!(tightest < 1e-6) || hvn::QuadratureErrorBound(kLinear, 0.0, 1.0, 1.0, hvn::IntervalLinear<double>(), 1, 2) <
-      std::numeric_limits<double>::infinity())
-  {
-    ++failures;
-    std::cerr << "QuadratureErrorBound: vacuous (smallest " << tightest << ") or finite below order 4\n";
   }
   return failures;
 }
