@@ -7,11 +7,12 @@
 // integration method HV_INTEGRATION_METHOD (HV_QUADRATURE or HV_ADAPTIVE_LINEAR) and
 // the Gauss-Legendre rule HV_QUADRATURE_ORDER, HV_QUADRATURE_NODES and
 // HV_QUADRATURE_WEIGHTS (comma-separated, from the C++ table). A shader that
-// integrates no cubic piece gets the one-point rule.
+// integrates no cubic piece gets the one-point rule (and its error factor, 1/12).
 #ifndef HV_QUADRATURE_ORDER
 #define HV_QUADRATURE_ORDER 1
 #define HV_QUADRATURE_NODES 0.0
 #define HV_QUADRATURE_WEIGHTS 2.0
+#define HV_QUADRATURE_ERROR_FACTOR 0.0833333333
 #endif
 #ifndef HV_INTEGRATION_METHOD
 #define HV_QUADRATURE 0
