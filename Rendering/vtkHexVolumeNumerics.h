@@ -577,28 +577,16 @@ inline Vec3<T> QuadratureColor(const T g[4], const T e[4], T h, T L, const Inter
   return color;
 }
 
-/// An n-point rule's weights and nodes on [-1, 1], for the estimate of error control.
-template <typename T>
-struct QuadratureRule
-{
-  int Order = 0;
-  const T* Nodes = nullptr;
-  const T* Weights = nullptr;
-};
-
 /**
  * One Gauss-Legendre rule over a piece: lambda in [la, lb] of a segment of world
  * length L, scalar f = cubic c, transfer-function interval `tfi`. tau(f(lambda)) is a
  * cubic in lambda, so the optical depth is an exact quartic; the colour integral uses
  * the n-point rule (`nodes`, `weights` on [-1,1]). Accurate while the piece's optical
- * depth stays below about n / 2 (see IntegratePieceQuadrature). With `estimate` (error
- * control), `estimateColor` is also set: the colour by the estimate's rule from the
- * same cubic and depth (its transmittance is the same, exact).
+ * depth stays below about n / 2 (see IntegratePieceQuadrature).
  */
 template <typename T>
 inline PieceResult<T> IntegrateSubPieceQuadrature(const T c[4], T la, T lb, T L,
-  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights,
-  const QuadratureRule<T>* estimate = nullptr, Vec3<T>* estimateColor = nullptr)
+  const IntervalLinear<T>& tfi, int n, const T* nodes, const T* weights)
 {
   PieceResult<T> result;
   const T h = lb - la;
@@ -616,10 +604,6 @@ inline PieceResult<T> IntegrateSubPieceQuadrature(const T c[4], T la, T lb, T L,
     return result; // zero extinction: no emission, no quadrature
   }
   result.Color = QuadratureColor(g, e, h, L, tfi, n, nodes, weights);
-  if (estimate && estimateColor)
-  {
-    *estimateColor = QuadratureColor(g, e, h, L, tfi, estimate->Order, estimate->Nodes, estimate->Weights);
-  }
   return result;
 }
 
@@ -639,29 +623,17 @@ inline int QuadratureSubPieces(const T c[4], T la, T lb, T L, const IntervalLine
 
 /// The n-point rule on each of `count` equal sub-pieces of [la, lb], composited front to
 /// back until the transmittance is negligible.
-/// With `estimate`, `estimateColor` is the estimate's colour composited the same way.
 template <typename T>
 inline PieceResult<T> IntegrateSubPiecesQuadrature(const T c[4], T la, T lb, T L,
-  const IntervalLinear<T>& tfi, int count, int n, const T* nodes, const T* weights,
-  const QuadratureRule<T>* estimate = nullptr, Vec3<T>* estimateColor = nullptr)
+  const IntervalLinear<T>& tfi, int count, int n, const T* nodes, const T* weights)
 {
   PieceResult<T> result;
-  if (estimateColor)
-  {
-    *estimateColor = Vec3<T>(T(0));
-  }
   const T h = lb - la;
   for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
   {
     const T a = la + h * T(k) / T(count);
     const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
-    Vec3<T> subEstimate(T(0));
-    const PieceResult<T> sub = IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights, estimate, &subEstimate);
-    if (estimateColor)
-    {
-      *estimateColor += result.Transmittance * subEstimate;
-    }
-    CompositeFrontToBack(result, sub);
+    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, n, nodes, weights));
   }
   return result;
 }
@@ -759,16 +731,6 @@ inline int ChordSubPieces(const T c[4], T la, T lb, T allowed)
   return n > T(1) ? static_cast<int>(std::min(n, T(kMaxControlledSubPieces))) : 1;
 }
 
-/// The piece's transmittance from its exact optical depth.
-template <typename T>
-inline T PieceTransmittance(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi)
-{
-  T g[4], e[4];
-  ShiftCubic(c, la, g);
-  ExtinctionCoefficients(g, tfi, e);
-  return std::exp(-std::max(DepthTo(e, lb - la, L), T(0)));
-}
-
 /// (n!)^4 / ((2n + 1) ((2n)!)^2): the n-point Gauss-Legendre rule's error on [0, h] is
 /// at most h M times this, M the integrand's largest modulus on the complex disk of
 /// radius h about any point of [0, h] (QuadratureErrorBound).
@@ -783,8 +745,9 @@ HEXVOLUME_EXPORT double GaussLegendreErrorFactor(int n);
  * disk of radius rho about that point. In x = lambda - la, tau, kappa and the depth D are
  * polynomials (ExtinctionCoefficients, the cubic's shift), so on |z| <= R their moduli are
  * at most those of their coefficients' absolute values at R (|exp(-D)| <= exp(|D|)); every
- * sub-piece's disk lies within R = (lb - la) + rho. Taken with rho = h and with rho = 2h
- * (4^n times the factor's reach), the smaller; summed over the sub-pieces.
+ * sub-piece's disk lies within R = (lb - la) + rho. Taken with rho = 2h (4^-n times the
+ * factor: smaller than rho = h's while a sub-piece's depth is below about 2.7, as the
+ * depth-limited sub-pieces of n >= 4 are); summed over the sub-pieces.
  */
 template <typename T>
 inline T QuadratureErrorBound(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi, int count, int n,
@@ -804,9 +767,7 @@ inline T QuadratureErrorBound(const T c[4], T la, T lb, T L, const IntervalLinea
       std::abs(k0.z) + std::abs(tfi.KappaSlope.z) * sHat);
     return L * tauHat * kappaHat * std::exp(DepthTo(absE, R, L));
   };
-  const T nearDisk = majorant(lb - la + h);
-  const T farDisk = majorant(lb - la + T(2) * h) / std::pow(T(4), T(n));
-  return T(count) * h * factor * std::min(nearDisk, farDisk);
+  return T(count) * h * factor * majorant(lb - la + T(2) * h) / std::pow(T(4), T(n));
 }
 
 /**
@@ -829,20 +790,18 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
     return PieceResult<T>();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
-  // The optical depth is exact, so the opacity share of the budget is known before.
-  const T budget = lengthBudget + errorPerOpacity * (T(1) - PieceTransmittance(c, la, lb, L, tfi));
-  const bool bounded = QuadratureErrorBound(c, la, lb, L, tfi, count, n, T(GaussLegendreErrorFactor(n))) <= budget;
-  const bool estimated = !bounded && estimateOrder < n;
-  const QuadratureRule<T> rule{ estimateOrder, estimateNodes, estimateWeights };
-  PieceResult<T> estimate;
-  PieceResult<T> result = IntegrateSubPiecesQuadrature(
-    c, la, lb, L, tfi, count, n, nodes, weights, estimated ? &rule : nullptr, &estimate.Color);
+  PieceResult<T> result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
   if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
   {
     return result;
   }
-  estimate.Transmittance = result.Transmittance;
-  if (bounded || (estimated && PieceDifference(result, estimate) <= budget))
+  // The optical depth is exact, so the opacity share of the budget is known here.
+  const T budget = lengthBudget + errorPerOpacity * (T(1) - result.Transmittance);
+  if (QuadratureErrorBound(c, la, lb, L, tfi, count, n, T(GaussLegendreErrorFactor(n))) <= budget ||
+    (estimateOrder < n &&
+      PieceDifference(result,
+        IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimateOrder, estimateNodes, estimateWeights)) <=
+        budget))
   {
     return result;
   }
@@ -959,14 +918,9 @@ struct SegmentIntegrator
 
 /// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
 template <typename T>
-inline PieceResult<T> IntegratePieceLinear(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
+inline PieceResult<T> LinearPieceFromEnds(const Vec3<T>& kappaF, const Vec3<T>& kappaB, T tauF, T tauB, T D,
   const SegmentIntegrator<T>& integrator)
 {
-  const T sF = EvaluateCubic(c, la);
-  const T sB = EvaluateCubic(c, lb);
-  const T tauF = std::max(tfi.Tau(sF), T(0));
-  const T tauB = std::max(tfi.Tau(sB), T(0));
-  const T D = L * (lb - la);
   if (tauF == T(0) && tauB == T(0))
   {
     return PieceResult<T>();
@@ -974,13 +928,26 @@ inline PieceResult<T> IntegratePieceLinear(const T c[4], T la, T lb, T L, const 
   const T psi = integrator.PsiTable
     ? LookupPsi(integrator.PsiTable, integrator.PsiTableSize, tauF * D, tauB * D)
     : T(ExactPsi(double(tauF * D), double(tauB * D)));
-  return PartialPreIntegration(tfi.Kappa(sF), tfi.Kappa(sB), tauF, tauB, D, psi);
+  return PartialPreIntegration(kappaF, kappaB, tauF, tauB, D, psi);
+}
+
+template <typename T>
+inline PieceResult<T> IntegratePieceLinear(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
+  const SegmentIntegrator<T>& integrator)
+{
+  const T sF = EvaluateCubic(c, la);
+  const T sB = EvaluateCubic(c, lb);
+  return LinearPieceFromEnds(tfi.Kappa(sF), tfi.Kappa(sB), std::max(tfi.Tau(sF), T(0)), std::max(tfi.Tau(sB), T(0)),
+    L * (lb - la), integrator);
 }
 
 /**
  * Adaptive linear to a budget: the piece is cut into ChordSubPieces, so that each
  * chord is within the scalar error the ray's budget allows here, and each sub-piece
- * is pre-integrated.
+ * is pre-integrated. The length share of the budget is tried alone first: the opacity
+ * share only adds to it, so where the length share needs no cut, neither does the sum
+ * (its exp is then not taken), and the whole chord is integrated from the end values at
+ * hand.
  */
 template <typename T>
 inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
@@ -999,10 +966,19 @@ inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T
   const Vec3<T> kB = tfi.Kappa(sB);
   const T kappaMax = std::max(std::max(std::max(kF.x, kF.y), kF.z), std::max(std::max(kB.x, kB.y), kB.z));
   const T D = L * (lb - la);
-  const T opacity = T(1) - std::exp(-D * (tauF + tauB) * T(0.5));
-  const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
-  const T allowed = AllowedScalarDeviation(budget, D, ScalarSensitivity(tfi, tauMax, kappaMax));
-  const int count = ChordSubPieces(c, la, lb, allowed);
+  const T sensitivity = ScalarSensitivity(tfi, tauMax, kappaMax);
+  int count = ChordSubPieces(c, la, lb,
+    AllowedScalarDeviation(PieceBudget(integrator.ErrorPerLength, T(0), D, T(0), frontTransmittance), D, sensitivity));
+  if (count > 1)
+  {
+    const T opacity = T(1) - std::exp(-D * (tauF + tauB) * T(0.5));
+    const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
+    count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
+  }
+  if (count == 1)
+  {
+    return LinearPieceFromEnds(kF, kB, tauF, tauB, D, integrator);
+  }
   PieceResult<T> result;
   const T h = lb - la;
   for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)

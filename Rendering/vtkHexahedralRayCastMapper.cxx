@@ -123,6 +123,7 @@ public:
   int DefinedMethod = -1;
   int DefinedOrder = -1;
   bool DefinedErrorControl = false;
+  bool DefinedTruePath = false;
   int DefinedBlendMode = -1;
   bool DefinedShade = false;
   // ISOSURFACE_BLEND: the volume property's iso-values, ascending, without repeats.
@@ -519,9 +520,10 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
 {
   Internals& impl = *this->Impl;
   const bool errorControl = this->ErrorTolerance > 0.0;
+  const bool truePath = errorControl && impl.NumberOfCurvedCells > 0;
   const unsigned long layout = this->GetMeshLayoutVersion();
   if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder &&
-    impl.DefinedErrorControl == errorControl && impl.DefinedLayout == layout &&
+    impl.DefinedErrorControl == errorControl && impl.DefinedTruePath == truePath && impl.DefinedLayout == layout &&
     impl.DefinedBlendMode == this->BlendMode && impl.DefinedShade == impl.Shade)
   {
     return impl.Definitions;
@@ -562,6 +564,10 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   {
     d += Passes::Define("HV_ERROR_CONTROL", 1);
   }
+  if (truePath)
+  {
+    d += Passes::Define("HV_TRUE_PATH", 1); // some cell is curved (AppendCurvedCells)
+  }
   d += Passes::Define("HV_BLEND_COMPOSITE", vtkVolumeMapper::COMPOSITE_BLEND);
   d += Passes::Define("HV_BLEND_MAXIMUM", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND);
   d += Passes::Define("HV_BLEND_MINIMUM", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND);
@@ -577,6 +583,7 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   impl.DefinedShade = impl.Shade;
   impl.Definitions = d;
   impl.DefinedErrorControl = errorControl;
+  impl.DefinedTruePath = truePath;
   impl.DefinedMethod = this->IntegrationMethod;
   impl.DefinedOrder = this->QuadratureOrder;
   impl.DefinedLayout = layout;

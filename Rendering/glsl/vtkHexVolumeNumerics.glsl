@@ -641,14 +641,11 @@ vec3 QuadratureColor(vec4 g, vec4 e, float la, float h, float L, IntervalLinear 
 }
 
 // One Gauss-Legendre rule over the piece (accurate while its depth is below about
-// HV_QUADRATURE_ORDER / 2); with `estimate`, also the colour by the rule of half the
-// order, from the same cubic and depth (error control's estimate; its transmittance is
-// the same, exact).
-PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, bool estimate,
-  out vec3 estimateColor)
+// HV_QUADRATURE_ORDER / 2): the compiled order's, or (estimate) the rule of half the
+// order.
+PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, bool estimate)
 {
   PieceResult result = EmptyPiece();
-  estimateColor = vec3(0.0);
   float h = lb - la;
   if (!(h > 0.0))
   {
@@ -664,11 +661,7 @@ PieceResult IntegrateSubPieceQuadrature(vec4 c, float la, float lb, float L, Int
 #endif
     return result;
   }
-  result.Color = QuadratureColor(g, e, la, h, L, tfi, false);
-  if (estimate)
-  {
-    estimateColor = QuadratureColor(g, e, la, h, L, tfi, true);
-  }
+  result.Color = QuadratureColor(g, e, la, h, L, tfi, estimate);
   return result;
 }
 
@@ -684,23 +677,16 @@ int QuadratureSubPieces(vec4 c, float la, float lb, float L, IntervalLinear tfi)
   return pieces > 1.0 ? int(min(pieces, float(kMaxQuadratureSubPieces))) : 1;
 }
 
-// The rule on `count` equal sub-pieces, composited front to back; with `estimate`,
-// estimateColor is the estimate's colour composited the same way (its transmittance is
-// the rule's).
 PieceResult IntegrateSubPiecesQuadrature(vec4 c, float la, float lb, float L, IntervalLinear tfi, int count,
-  bool estimate, out vec3 estimateColor)
+  bool estimate)
 {
   PieceResult result = EmptyPiece();
-  estimateColor = vec3(0.0);
   float h = lb - la;
   for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)
   {
     float a = la + h * float(k) / float(count);
     float b = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
-    vec3 subEstimate;
-    PieceResult sub = IntegrateSubPieceQuadrature(c, a, b, L, tfi, estimate, subEstimate);
-    estimateColor += result.Transmittance * subEstimate;
-    CompositeFrontToBack(result, sub);
+    CompositeFrontToBack(result, IntegrateSubPieceQuadrature(c, a, b, L, tfi, estimate));
   }
   return result;
 }
@@ -713,8 +699,7 @@ PieceResult IntegratePieceQuadrature(vec4 c, float la, float lb, float L, Interv
   {
     return EmptyPiece();
   }
-  vec3 unused;
-  return IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, QuadratureSubPieces(c, la, lb, L, tfi), false, unused);
+  return IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, QuadratureSubPieces(c, la, lb, L, tfi), false);
 }
 
 PieceResult PartialPreIntegration(vec3 kappaF, vec3 kappaB, float tauF, float tauB, float D, float psi)
@@ -751,24 +736,27 @@ float LookupPsi(float tauFrontTimesD, float tauBackTimesD)
   return (1.0 - v) * ((1.0 - u) * p00 + u * p10) + v * ((1.0 - u) * p01 + u * p11);
 }
 
-// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
-PieceResult IntegratePieceLinear(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+// The chord's piece from its end values (kappa unshaded), partial pre-integration.
+PieceResult LinearPieceFromEnds(vec3 kappaF, vec3 kappaB, float tauF, float tauB, float la, float lb, float D)
 {
 #ifdef HV_PROFILE
   ++ProfilePieces;
 #endif
-  float sF = EvaluateCubic(c, la);
-  float sB = EvaluateCubic(c, lb);
-  float tauF = max(IntervalTau(tfi, sF), 0.0);
-  float tauB = max(IntervalTau(tfi, sB), 0.0);
-  float D = L * (lb - la);
   if (tauF == 0.0 && tauB == 0.0)
   {
     return EmptyPiece();
   }
   float psi = LookupPsi(tauF * D, tauB * D);
-  return PartialPreIntegration(
-    ShadedKappa(IntervalKappa(tfi, sF), la), ShadedKappa(IntervalKappa(tfi, sB), lb), tauF, tauB, D, psi);
+  return PartialPreIntegration(ShadedKappa(kappaF, la), ShadedKappa(kappaB, lb), tauF, tauB, D, psi);
+}
+
+// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
+PieceResult IntegratePieceLinear(vec4 c, float la, float lb, float L, IntervalLinear tfi)
+{
+  float sF = EvaluateCubic(c, la);
+  float sB = EvaluateCubic(c, lb);
+  return LinearPieceFromEnds(IntervalKappa(tfi, sF), IntervalKappa(tfi, sB), max(IntervalTau(tfi, sF), 0.0),
+    max(IntervalTau(tfi, sB), 0.0), la, lb, L * (lb - la));
 }
 
 #ifdef HV_ERROR_CONTROL
@@ -811,11 +799,6 @@ int ChordSubPieces(vec4 c, float la, float lb, float allowed)
   return n > 1.0 ? int(min(n, float(kMaxControlledSubPieces))) : 1;
 }
 
-float PieceTransmittance(vec4 c, float la, float lb, float L, IntervalLinear tfi)
-{
-  return exp(-max(DepthTo(ExtinctionCoefficients(ShiftCubic(c, la), tfi), lb - la, L), 0.0));
-}
-
 // The C++ QuadratureErrorBound (Cauchy's estimate of the rule's error on the piece's
 // `count` sub-pieces). Shaded colours are not the interval's linear kappa: no bound
 // there (the estimate decides).
@@ -829,14 +812,12 @@ float QuadratureErrorBound(vec4 c, float la, float lb, float L, IntervalLinear t
   vec3 k0 = IntervalKappa(tfi, g.x);
   vec3 absSlope = abs(tfi.KappaSlope);
   float h = (lb - la) / float(count);
-  vec2 R = vec2(lb - la + h, lb - la + 2.0 * h); // the near and the far disk
-  vec2 sHat = R * (abs(g.y) + R * (abs(g.z) + R * abs(g.w)));
-  vec2 tauHat = absE.x + R * (absE.y + R * (absE.z + R * absE.w));
-  vec2 kappaHat = max(max(abs(k0.x) + absSlope.x * sHat, abs(k0.y) + absSlope.y * sHat), abs(k0.z) + absSlope.z * sHat);
-  vec2 depthHat = vec2(DepthTo(absE, R.x, L), DepthTo(absE, R.y, L));
-  vec2 majorant = L * tauHat * kappaHat * exp(depthHat);
-  return float(count) * h * HV_QUADRATURE_ERROR_FACTOR *
-    min(majorant.x, majorant.y / exp2(2.0 * float(HV_QUADRATURE_ORDER)));
+  float R = lb - la + 2.0 * h;
+  float sHat = R * (abs(g.y) + R * (abs(g.z) + R * abs(g.w)));
+  float tauHat = absE.x + R * (absE.y + R * (absE.z + R * absE.w));
+  float kappaHat = max(max(abs(k0.x) + absSlope.x * sHat, abs(k0.y) + absSlope.y * sHat), abs(k0.z) + absSlope.z * sHat);
+  float majorant = L * tauHat * kappaHat * exp(DepthTo(absE, R, L));
+  return float(count) * h * HV_QUADRATURE_ERROR_FACTOR * majorant / exp2(2.0 * float(HV_QUADRATURE_ORDER));
 #endif
 }
 
@@ -848,17 +829,15 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
     return EmptyPiece();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi);
-  float budget = lengthBudget + errorPerOpacity * (1.0 - PieceTransmittance(c, la, lb, L, tfi));
-  bool bounded = QuadratureErrorBound(c, la, lb, L, tfi, count) <= budget;
-  bool estimated = !bounded && HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER;
-  PieceResult estimate;
-  PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimated, estimate.Color);
+  PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
   if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
   {
     return result;
   }
-  estimate.Transmittance = result.Transmittance;
-  if (bounded || (estimated && PieceDifference(result, estimate) <= budget))
+  float budget = lengthBudget + errorPerOpacity * (1.0 - result.Transmittance);
+  if (QuadratureErrorBound(c, la, lb, L, tfi, count) <= budget ||
+    (HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER &&
+      PieceDifference(result, IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, true)) <= budget))
   {
     return result;
   }
@@ -866,8 +845,7 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
        ++refinement)
   {
     count *= 2;
-    vec3 unused;
-    PieceResult finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false, unused);
+    PieceResult finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
     float difference = PieceDifference(result, finer);
     result = finer;
     if (difference <= budget)
@@ -897,10 +875,20 @@ PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, 
   vec3 kB = IntervalKappa(tfi, sB);
   float kappaMax = max(max(max(kF.x, kF.y), kF.z), max(max(kB.x, kB.y), kB.z));
   float D = L * (lb - la);
-  float opacity = 1.0 - exp(-D * (tauF + tauB) * 0.5);
-  float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
-  float allowed = AllowedScalarDeviation(budget, D, ScalarSensitivity(tfi, tauMax, kappaMax));
-  int count = ChordSubPieces(c, la, lb, allowed);
+  float sensitivity = ScalarSensitivity(tfi, tauMax, kappaMax);
+  // The length share alone first (the C++ IntegratePieceLinearControlled).
+  int count = ChordSubPieces(c, la, lb,
+    AllowedScalarDeviation(PieceBudget(ErrorPerLength, 0.0, D, 0.0, frontTransmittance), D, sensitivity));
+  if (count > 1)
+  {
+    float opacity = 1.0 - exp(-D * (tauF + tauB) * 0.5);
+    float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
+    count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
+  }
+  if (count == 1)
+  {
+    return LinearPieceFromEnds(kF, kB, tauF, tauB, la, lb, D);
+  }
   PieceResult result = EmptyPiece();
   float h = lb - la;
   for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)

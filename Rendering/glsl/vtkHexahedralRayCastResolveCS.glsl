@@ -610,10 +610,13 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     TruePath path;
     path.Parts = 1;
     path.Cubic = cubic;
+#ifdef HV_TRUE_PATH
+    // Compiled only where some cell is marked (a mesh without one pays nothing for it).
     if (CellScalars == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
     {
       path = PlanTruePath(c, o, d, t0, t1, p0, p1, L, cubic, field, r.Acc.Transmittance);
     }
+#endif
 #ifdef HV_SHADE
     ShadedSegment whole = Shading;
 #endif
