@@ -916,7 +916,7 @@ struct SegmentIntegrator
   T FrontTransmittance = T(1);
 };
 
-/// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
+/// The chord's piece from its end values, partial pre-integration.
 template <typename T>
 inline PieceResult<T> LinearPieceFromEnds(const Vec3<T>& kappaF, const Vec3<T>& kappaB, T tauF, T tauB, T D,
   const SegmentIntegrator<T>& integrator)
@@ -931,6 +931,7 @@ inline PieceResult<T> LinearPieceFromEnds(const Vec3<T>& kappaF, const Vec3<T>& 
   return PartialPreIntegration(kappaF, kappaB, tauF, tauB, D, psi);
 }
 
+/// Adaptive linear: f taken linear over [la, lb] (its chord), partial pre-integration.
 template <typename T>
 inline PieceResult<T> IntegratePieceLinear(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
   const SegmentIntegrator<T>& integrator)
