@@ -776,9 +776,10 @@ inline T QuadratureErrorBound(const T c[4], T la, T lb, T L, const IntervalLinea
  * the piece is integrated on its depth-limited sub-pieces with the n-point rule alone;
  * otherwise also with the rule of `estimateOrder` < n points (half the order), and if
  * the two agree within the budget, the n-point result is kept (the lower order's error
- * bounds it). Otherwise the sub-pieces are halved until two
- * successive results are within `budget` (the finer is kept), at most
- * kMaxQuadratureRefinements times.
+ * bounds it). Otherwise the sub-pieces are halved until two successive results are
+ * within `budget` (the finer is kept), at most kMaxQuadratureRefinements times. The
+ * passes are one loop around one application of a rule, as in the shader (where each
+ * inlined copy of the rule costs time in every lane).
  */
 template <typename T>
 inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T lb, T L,
@@ -790,31 +791,54 @@ inline PieceResult<T> IntegratePieceQuadratureControlled(const T c[4], T la, T l
     return PieceResult<T>();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi, n);
-  PieceResult<T> result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
-  if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
+  PieceResult<T> result;
+  T budget = T(0);
+  bool estimate = false;
+  int refinements = 0;
+  for (int pass = 0; pass < 2 + kMaxQuadratureRefinements; ++pass)
   {
-    return result;
-  }
-  // The optical depth is exact, so the opacity share of the budget is known here.
-  const T budget = lengthBudget + errorPerOpacity * (T(1) - result.Transmittance);
-  if (QuadratureErrorBound(c, la, lb, L, tfi, count, n, T(GaussLegendreErrorFactor(n))) <= budget ||
-    (estimateOrder < n &&
-      PieceDifference(result,
-        IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimateOrder, estimateNodes, estimateWeights)) <=
-        budget))
-  {
-    return result;
-  }
-  for (int refinement = 0; refinement < kMaxQuadratureRefinements && 2 * count <= kMaxQuadratureSubPieces;
-       ++refinement)
-  {
-    count *= 2;
-    const PieceResult<T> finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, n, nodes, weights);
-    const T difference = PieceDifference(result, finer);
-    result = finer;
-    if (difference <= budget)
+    const PieceResult<T> r = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimate ? estimateOrder : n,
+      estimate ? estimateNodes : nodes, estimate ? estimateWeights : weights);
+    if (pass == 0)
     {
-      break;
+      result = r;
+      if (tfi.TauBase == T(0) && tfi.TauSlope == T(0))
+      {
+        break;
+      }
+      // The optical depth is exact, so the opacity share of the budget is known here.
+      budget = lengthBudget + errorPerOpacity * (T(1) - result.Transmittance);
+      if (QuadratureErrorBound(c, la, lb, L, tfi, count, n, T(GaussLegendreErrorFactor(n))) <= budget)
+      {
+        break;
+      }
+    }
+    else if (estimate)
+    {
+      if (PieceDifference(result, r) <= budget)
+      {
+        break;
+      }
+    }
+    else
+    {
+      const T difference = PieceDifference(result, r);
+      result = r;
+      if (difference <= budget)
+      {
+        break;
+      }
+    }
+    // The next pass: the estimate after the first (where there is one), else a halving.
+    estimate = pass == 0 && estimateOrder < n;
+    if (!estimate)
+    {
+      if (refinements == kMaxQuadratureRefinements || 2 * count > kMaxQuadratureSubPieces)
+      {
+        break;
+      }
+      count *= 2;
+      ++refinements;
     }
   }
   return result;
@@ -976,17 +1000,28 @@ inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T
     const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
     count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
   }
-  if (count == 1)
-  {
-    return LinearPieceFromEnds(kF, kB, tauF, tauB, D, integrator);
-  }
+  // Sub-pieces share their ends: each end is evaluated once, and the chord is
+  // integrated in one place (one copy in the shader).
   PieceResult<T> result;
   const T h = lb - la;
+  T front = la;
+  Vec3<T> kFront = kF;
+  T tauFront = tauF;
   for (int k = 0; k < count && result.Transmittance > T(kNegligibleTransmittance); ++k)
   {
-    const T a = la + h * T(k) / T(count);
-    const T b = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
-    CompositeFrontToBack(result, IntegratePieceLinear(c, a, b, L, tfi, integrator));
+    const T back = k + 1 == count ? lb : la + h * T(k + 1) / T(count);
+    Vec3<T> kBack = kB;
+    T tauBack = tauB;
+    if (k + 1 < count)
+    {
+      const T s = EvaluateCubic(c, back);
+      kBack = tfi.Kappa(s);
+      tauBack = std::max(tfi.Tau(s), T(0));
+    }
+    CompositeFrontToBack(result, LinearPieceFromEnds(kFront, kBack, tauFront, tauBack, L * (back - front), integrator));
+    front = back;
+    kFront = kBack;
+    tauFront = tauBack;
   }
   return result;
 }

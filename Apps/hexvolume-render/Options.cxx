@@ -214,6 +214,16 @@ std::vector<OptionSpec> OptionSpecs(Options& o, Action& action)
           throw InputError("--error-tolerance must be in 0..0.1");
         }
       } },
+    { "--early-ray-termination", nullptr, "A",
+      "opacity at which a ray of the GPU methods stops, 0.5..1 (default 0.999; the error\n"
+      "tolerance may stop rays later, never earlier)",
+      [&o](Value a, Value v) {
+        o.EarlyRayTermination = hexvolume::ParseNumber(a, v);
+        if (!(o.EarlyRayTermination >= 0.5 && o.EarlyRayTermination <= 1.0))
+        {
+          throw InputError("--early-ray-termination must be in 0.5..1");
+        }
+      } },
     { "--maximum-buffer-size", nullptr, "BYTES",
       "largest GPU buffer a mesh method makes (the mapper's MaximumBufferSize): a larger\n"
       "mesh array is split over several storage blocks (default 0: OpenGL's limit)",

@@ -17,6 +17,7 @@ struct Options
   std::string Method = "quadrature";
   int Order = 4;
   double ErrorTolerance = 1.0 / 512.0;
+  double EarlyRayTermination = 0.999; // opacity at which a ray stops (the mapper's default)
   long long MaximumBufferSize = 0; // 0: the GL limit
   std::string BlendMode = "composite"; // a vtkHexVolumeMapper::GetBlendModeName()
   std::vector<double> IsoValues;       // --iso-values (isosurface)

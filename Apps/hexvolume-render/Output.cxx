@@ -102,7 +102,8 @@ void hexvolume::PrintReport(
        << ", \"frames\": " << result.Frames << ", \"camera_path\": " << (o.CameraPath ? "true" : "false")
        << ", \"lost_rays\": " << result.LostRays << ", \"bytes_per_cell\": " << result.BytesPerCell
        << ", \"image_sample_distance\": " << result.ImageSampleDistance << ", \"update_rate\": " << o.UpdateRate
-       << ", \"error_tolerance\": " << o.ErrorTolerance << ", \"blend_mode\": " << JsonString(o.BlendMode);
+       << ", \"error_tolerance\": " << o.ErrorTolerance << ", \"early_ray_termination\": " << o.EarlyRayTermination
+       << ", \"blend_mode\": " << JsonString(o.BlendMode);
     if (!o.IsoValues.empty())
     {
       os << ", \"iso_values\": [";

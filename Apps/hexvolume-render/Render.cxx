@@ -70,6 +70,7 @@ vtkSmartPointer<vtkHexVolumeMapper> MakeHexVolumeMapper(const Scene& scene, cons
   mapper->SetMethod(vtkHexVolumeMapper::GetMethodFromName(o.Method.c_str()));
   mapper->SetQuadratureOrder(o.Order);
   mapper->SetErrorTolerance(o.ErrorTolerance);
+  mapper->SetEarlyRayTerminationOpacity(o.EarlyRayTermination);
   mapper->SetMaximumBufferSize(static_cast<vtkIdType>(o.MaximumBufferSize));
   mapper->SetBlendMode(vtkHexVolumeMapper::GetBlendModeFromName(o.BlendMode.c_str()));
   if (o.HasAverageRange)

@@ -821,6 +821,8 @@ float QuadratureErrorBound(vec4 c, float la, float lb, float L, IntervalLinear t
 #endif
 }
 
+// The C++ IntegratePieceQuadratureControlled: one loop of passes around one
+// application of a rule (each inlined copy of the rule costs llvmpipe time in every lane).
 PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float L, IntervalLinear tfi,
   float lengthBudget, float errorPerOpacity)
 {
@@ -829,28 +831,52 @@ PieceResult IntegratePieceQuadratureControlled(vec4 c, float la, float lb, float
     return EmptyPiece();
   }
   int count = QuadratureSubPieces(c, la, lb, L, tfi);
-  PieceResult result = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
-  if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
+  PieceResult result = EmptyPiece();
+  float budget = 0.0;
+  bool estimate = false;
+  int refinements = 0;
+  for (int pass = 0; pass < 2 + kMaxQuadratureRefinements; ++pass)
   {
-    return result;
-  }
-  float budget = lengthBudget + errorPerOpacity * (1.0 - result.Transmittance);
-  if (QuadratureErrorBound(c, la, lb, L, tfi, count) <= budget ||
-    (HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER &&
-      PieceDifference(result, IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, true)) <= budget))
-  {
-    return result;
-  }
-  for (int refinement = 0; refinement < kMaxQuadratureRefinements && 2 * count <= kMaxQuadratureSubPieces;
-       ++refinement)
-  {
-    count *= 2;
-    PieceResult finer = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, false);
-    float difference = PieceDifference(result, finer);
-    result = finer;
-    if (difference <= budget)
+    PieceResult r = IntegrateSubPiecesQuadrature(c, la, lb, L, tfi, count, estimate);
+    if (pass == 0)
     {
-      break;
+      result = r;
+      if (tfi.TauBase == 0.0 && tfi.TauSlope == 0.0)
+      {
+        break;
+      }
+      budget = lengthBudget + errorPerOpacity * (1.0 - result.Transmittance);
+      if (QuadratureErrorBound(c, la, lb, L, tfi, count) <= budget)
+      {
+        break;
+      }
+    }
+    else if (estimate)
+    {
+      if (PieceDifference(result, r) <= budget)
+      {
+        break;
+      }
+    }
+    else
+    {
+      float difference = PieceDifference(result, r);
+      result = r;
+      if (difference <= budget)
+      {
+        break;
+      }
+    }
+    // The next pass: the estimate after the first (where there is one), else a halving.
+    estimate = pass == 0 && HV_ESTIMATE_ORDER < HV_QUADRATURE_ORDER;
+    if (!estimate)
+    {
+      if (refinements == kMaxQuadratureRefinements || 2 * count > kMaxQuadratureSubPieces)
+      {
+        break;
+      }
+      count *= 2;
+      ++refinements;
     }
   }
   return result;
@@ -885,17 +911,27 @@ PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, 
     float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
     count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
   }
-  if (count == 1)
-  {
-    return LinearPieceFromEnds(kF, kB, tauF, tauB, la, lb, D);
-  }
+  // Sub-pieces share their ends (the C++'s loop): one copy of the chord's integration.
   PieceResult result = EmptyPiece();
   float h = lb - la;
+  float front = la;
+  vec3 kFront = kF;
+  float tauFront = tauF;
   for (int k = 0; k < count && result.Transmittance > kNegligibleTransmittance; ++k)
   {
-    float a = la + h * float(k) / float(count);
-    float b = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
-    CompositeFrontToBack(result, IntegratePieceLinear(c, a, b, L, tfi));
+    float back = k + 1 == count ? lb : la + h * float(k + 1) / float(count);
+    vec3 kBack = kB;
+    float tauBack = tauB;
+    if (k + 1 < count)
+    {
+      float s = EvaluateCubic(c, back);
+      kBack = IntervalKappa(tfi, s);
+      tauBack = max(IntervalTau(tfi, s), 0.0);
+    }
+    CompositeFrontToBack(result, LinearPieceFromEnds(kFront, kBack, tauFront, tauBack, front, back, L * (back - front)));
+    front = back;
+    kFront = kBack;
+    tauFront = tauBack;
   }
   return result;
 }

@@ -417,67 +417,73 @@ bool SkipsEmptyCells()
 // cut into as many parts as the difference needs (an interpolating cubic's error falls
 // with the fourth power of the part's length; twice the midpoint's difference for the
 // largest between the nodes), each the cubic through four points of its own. The plan
-// gives the parts; the walk integrates them in one loop (one copy of the integration in
-// the shader: each copy of it costs llvmpipe time in every lane).
+// maps the midpoint; the walk's one loop makes each part (TruePathPart: the whole
+// segment first, as one part) and integrates it. Points are mapped back in two places
+// and the integration is in one: on llvmpipe every inlined copy costs time in every
+// lane, whichever lanes take it.
 struct TruePath
 {
   int Parts;
-  vec4 Cubic; // the straight or whole cubic for one part
-  vec3 AX[8]; // the cell's trilinear map, for parts
+  bool Straight; // the straight cubic is integrated (no part is made)
+  bool Whole;    // the part being made is the whole segment's, to be checked (PartsNeeded)
+  vec4 Cubic;    // the straight cubic, or the part's
+  vec3 AX[8];    // the cell's trilinear map, for parts
   float Size;
-  vec3 Bend; // the true path's parametric point at the middle less the straight one's
-  float FStart; // the field at the start of the next part
+  vec3 Bend;     // the true path's parametric point at the middle less the straight one's
+  float FStart;  // the field at the start of the next part
+  float FMiddle; // the field at the ray's midpoint (mapped back)
+  float Allowed; // the scalar error allowed along the segment
 };
-
-vec4 CubicOnRay(TruePath path, float a[8], vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, vec4 straight,
-  float l0, float l1, float f1)
-{
-  float samples[4];
-  samples[0] = path.FStart;
-  vec3 p;
-  samples[1] = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, mix(l0, l1, 1.0 / 3.0), straight, path.Bend, p);
-  samples[2] = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, mix(l0, l1, 2.0 / 3.0), straight, path.Bend, p);
-  samples[3] = f1;
-  return CubicThroughSamples(samples);
-}
 
 TruePath PlanTruePath(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, float L, vec4 straight,
   float a[8], float frontTransmittance)
 {
   TruePath path;
   path.Parts = 1;
+  path.Straight = true;
+  path.Whole = false;
   path.Cubic = straight;
   TrilinearCoefficientsVec(c.X, path.AX);
   path.Size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
   path.FStart = straight.x;
   vec3 middle;
-  float fMiddle = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, 0.5, straight, vec3(0.0), middle);
+  path.FMiddle = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, 0.5, straight, vec3(0.0), middle);
   path.Bend = middle - mix(p0, p1, 0.5);
-  float allowed = AllowedScalarDeviation(
+  path.Allowed = AllowedScalarDeviation(
     PieceBudget(ErrorPerLength, 0.0, L, 0.0, frontTransmittance), L, CurvedSensitivity);
-  if (abs(fMiddle - EvaluateCubic(straight, 0.5)) <= allowed)
-  {
-    return path; // straight enough
-  }
-  path.Cubic = CubicOnRay(path, a, o, d, t0, t1, p0, p1, straight, 0.0, 1.0, EvaluateCubic(straight, 1.0));
-  float residual = 2.0 * abs(fMiddle - EvaluateCubic(path.Cubic, 0.5));
-  path.Parts = int(min(ceil(sqrt(sqrt(residual / allowed))), float(kMaxCurvedParts)));
-  path.Parts = max(path.Parts, 1);
+  path.Straight = abs(path.FMiddle - EvaluateCubic(straight, 0.5)) <= path.Allowed; // straight enough
+  path.Whole = !path.Straight;
   return path;
 }
 
-// Part k of the planned path (one of several): the cubic through its own four points.
+// Part k of the planned path: the cubic through the field at the start (carried from
+// the part before), at a third and two thirds of the part, and at its end (mapped back,
+// but for the last part's end, the exit's). Each point in one place of the shader.
 vec4 TruePathPart(inout TruePath path, int k, float a[8], vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
   vec4 straight)
 {
   float l0 = float(k) / float(path.Parts);
   float l1 = float(k + 1) / float(path.Parts);
-  vec3 p;
-  float fNext = k + 1 == path.Parts ? EvaluateCubic(straight, 1.0)
-                                    : FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, l1, straight, path.Bend, p);
-  vec4 cubic = CubicOnRay(path, a, o, d, t0, t1, p0, p1, straight, l0, l1, fNext);
-  path.FStart = fNext;
-  return cubic;
+  float samples[4];
+  samples[0] = path.FStart;
+  samples[3] = EvaluateCubic(straight, 1.0);
+  int mapped = k + 1 == path.Parts ? 2 : 3;
+  for (int i = 1; i <= mapped; ++i)
+  {
+    vec3 p;
+    float lambda = i == 3 ? l1 : mix(l0, l1, float(i) / 3.0);
+    samples[i] = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, lambda, straight, path.Bend, p);
+  }
+  path.FStart = samples[3];
+  return CubicThroughSamples(samples);
+}
+
+// How many parts the whole segment's cubic asks for: its difference from the midpoint,
+// twice for the largest between the nodes, with the fourth-power rule.
+int PartsNeeded(TruePath path)
+{
+  float residual = 2.0 * abs(path.FMiddle - EvaluateCubic(path.Cubic, 0.5));
+  return max(int(min(ceil(sqrt(sqrt(residual / path.Allowed))), float(kMaxCurvedParts))), 1);
 }
 #endif
 
@@ -609,6 +615,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
 #ifdef HV_ERROR_CONTROL
     TruePath path;
     path.Parts = 1;
+    path.Straight = true;
     path.Cubic = cubic;
 #ifdef HV_TRUE_PATH
     // Compiled only where some cell is marked (a mesh without one pays nothing for it).
@@ -622,13 +629,25 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
 #endif
     for (int k = 0; k < path.Parts && (k == 0 || r.Acc.Transmittance > MinimumTransmittance); ++k)
     {
-      if (path.Parts > 1)
+#ifdef HV_TRUE_PATH
+      if (!path.Straight)
       {
         path.Cubic = TruePathPart(path, k, field, o, d, t0, t1, p0, p1, cubic);
+        int parts = path.Whole ? PartsNeeded(path) : 1;
+        path.Whole = false;
+        if (parts > 1)
+        {
+          // Start again with that many parts (the whole cubic is not integrated).
+          path.Parts = parts;
+          path.FStart = cubic.x;
+          k = -1;
+          continue;
+        }
 #ifdef HV_SHADE
         ShadePart(whole, float(k) / float(path.Parts), float(k + 1) / float(path.Parts));
 #endif
       }
+#endif
       FrontTransmittance = r.Acc.Transmittance;
       BlendSegment(r, path.Cubic, L / float(path.Parts));
     }

@@ -111,6 +111,22 @@ for method in ("adaptive", "tet5"):
     if method == "adaptive" and not (p["composite_s"] > 0 and p["dispatches"] >= 1 and p["covered_pixels"] > 0
                                      and p["pieces_per_segment"] >= 1 and p["patch_tests_per_segment"] >= 6):
         fail("adaptive --profile: counters inconsistent: %r" % p)
+# --early-ray-termination: rays that stop at opacity 0.5 walk fewer cells than rays that
+# never stop (tolerance 0, so that only the option decides where they stop).
+segments = {}
+for opacity in ("0.5", "1"):
+    rc, stdout, stderr = run("--method", "adaptive", "--size", "64x64", "--frames", "1", "--profile", "--json",
+                             "--error-tolerance", "0", "--early-ray-termination", opacity,
+                             "--output", os.path.join(out, "cli-termination.png"))
+    if rc != 0:
+        fail("--early-ray-termination %s: exit %d: %s" % (opacity, rc, stderr))
+    info = json.loads(stdout)
+    segments[opacity] = info["profile"]["cell_segments"]
+    if info["early_ray_termination"] != float(opacity):
+        fail("--early-ray-termination %s reported as %r" % (opacity, info["early_ray_termination"]))
+print("cell segments by early ray termination: %r" % segments)
+if not segments["0.5"] < 0.9 * segments["1"]:
+    fail("--early-ray-termination 0.5 did not stop rays earlier: %r" % segments)
 rc, _, stderr = run("--method", "reference", "--profile", "--size", "16x16", "--output", os.path.join(out, "cli-bad.png"))
 if rc != 2 or "--profile" not in stderr:
     fail("--profile with the reference method: exit %d, %r" % (rc, stderr))
@@ -171,6 +187,7 @@ cases = [
     ("bad diffuse", ["--shade", "--diffuse", "1.5"]),
     ("bad specular", ["--shade", "--specular", "x"]),
     ("bad specular power", ["--shade", "--specular-power", "-1"]),
+    ("bad early ray termination", ["--early-ray-termination", "0.2"]),
 ]
 for folder in (bad, os.path.join(bad, "unrenderable")):
     for name in sorted(os.listdir(folder)):
