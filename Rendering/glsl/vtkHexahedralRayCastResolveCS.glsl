@@ -440,8 +440,6 @@ TruePath PlanTruePath(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 
 {
   TruePath path;
   path.Parts = 1;
-  path.Straight = true;
-  path.Whole = false;
   path.Cubic = straight;
   TrilinearCoefficientsVec(c.X, path.AX);
   path.Size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
