@@ -41,7 +41,7 @@ public:
   /// Bilinear lookup of psi (builds the table on first use).
   double Psi(double tauFrontTimesD, double tauBackTimesD);
 
-  /// psi by adaptive quadrature, to about 1e-13; the table's entries come from it.
+  /// psi by adaptive quadrature, to about 1e-13 (the table's entries are checked against it).
   static double ExactPsi(double tauFrontTimesD, double tauBackTimesD);
 
   /// How many times the table was computed (a rebuild counter for tests).

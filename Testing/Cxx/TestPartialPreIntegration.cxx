@@ -5,6 +5,7 @@
 #include "vtkNew.h"
 #include "vtkPartialPreIntegrationTable.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -70,6 +71,26 @@ int TestPartialPreIntegration(int, char*[])
   // The table: bilinear lookups against direct integration at random points.
   vtkNew<vtkPartialPreIntegrationTable> table;
   table->SetSize(512);
+  // Its entries (one composite rule for all, as a matrix product) against ExactPsi at
+  // every 3rd column and 5th row: within a float's rounding.
+  {
+    const int n = table->GetSize();
+    const float* entries = table->GetTable();
+    double worstEntry = 0.0;
+    for (int j = 0; j < n; j += 5)
+    {
+      for (int i = 0; i < n; i += 3)
+      {
+        const double exact =
+          hvn::ExactPsi(hvn::PsiTableTauD(double(i) / (n - 1)), hvn::PsiTableTauD(double(j) / (n - 1)));
+        const double e = std::abs(double(entries[j * n + i]) - exact);
+        worstEntry = std::max(worstEntry, exact > 0.0 ? e / exact : e);
+        HV_CHECK(exact > 0.0 || entries[j * n + i] == 0.0f, "table entry (" << i << ", " << j << ") not 0");
+      }
+    }
+    std::cout << "psi table entries against ExactPsi: largest relative difference " << worstEntry << "\n";
+    HV_CHECK(worstEntry <= 1.2e-7, "psi table entries off ExactPsi by " << worstEntry << " (relative)");
+  }
   double worst = 0.0, worstA = 0, worstB = 0, worstModerate = 0.0;
   for (int i = 0; i < 4000; ++i)
   {
