@@ -111,6 +111,10 @@ foreach (variant IN ITEMS
       -V "${HEXVOLUME_BASELINE_DIR}/${name}.png")
   set_tests_properties("HexVolume::${name}" PROPERTIES LABELS "HexVolume;cxx;window" TIMEOUT 600)
 endforeach ()
+# A fresh tree has no timings for ctest to order the tests by: the longest start first
+# (seconds on 2 loaded cores), so that -j does not end waiting on them.
+set_tests_properties("HexVolume::TestHexahedralRayCastMapperLongRays80" PROPERTIES COST 300)
+set_tests_properties("HexVolume::TestHexahedralRayCastMapperLongRays63" PROPERTIES COST 200)
 
 foreach (test_file IN LISTS hexvolume_cxx_tests)
   get_filename_component(test_name "${test_file}" NAME_WE)

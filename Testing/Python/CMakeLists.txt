@@ -18,7 +18,9 @@ endforeach ()
 add_test(NAME "HexVolume::Python::TestReaderFuzz"
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestReaderFuzz.py")
 set_tests_properties("HexVolume::Python::TestReaderFuzz" PROPERTIES
-  ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=200" LABELS "HexVolume;python;window" TIMEOUT 1200)
+  ENVIRONMENT "${_hv_python_env};HEXVOLUME_FUZZ_MUTANTS=200" LABELS "HexVolume;python;window" TIMEOUT 1200
+  COST 120) # started early, as the long C++ tests (Testing/Cxx)
+set_tests_properties("HexVolume::Python::TestCommandLine" PROPERTIES COST 80)
 # In the sanitized tree (scripts/test --sanitize runs the tests labelled cxx and not
 # window), the same mutants with the CPU reference method: what runs is
 # the CLI's C++ (the readers, our checks, the mesh), which needs no window. A signal
