@@ -461,7 +461,7 @@ void vtkHexahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* tra
 // Error control: 16 bits per cell after the visible bits, not 0 where a straight
 // parametric path can be further from the ray's field than the tolerance allows along
 // some ray (the budget per length of the longest ray, the bounding box's diagonal, with
-// nothing in front). Only such cells pay for the true path (PlanTruePath),
+// nothing in front). Only such cells pay for the true path (the shader's TruePathPart),
 // and only on segments long enough for their curvature code to ask for it.
 void vtkHexahedralRayCastMapper::AppendCurvedCells(
   vtkLinearizedTransferFunction* transferFunction, std::vector<uint32_t>& bits)

@@ -417,14 +417,15 @@ bool SkipsEmptyCells()
 // cut into as many parts as the difference needs (an interpolating cubic's error falls
 // with the fourth power of the part's length; twice the midpoint's difference for the
 // largest between the nodes), each the cubic through four points of its own. The plan
-// maps the midpoint; the walk's one loop makes each part (TruePathPart: the whole
-// segment first, as one part) and integrates it. Points are mapped back in two places
-// and the integration is in one: on llvmpipe every inlined copy costs time in every
-// lane, whichever lanes take it.
+// maps nothing; the walk's one loop makes each part (TruePathPart: the midpoint first,
+// then the whole segment as one part) and integrates it. Points are mapped back in one
+// place and the integration is in one: on llvmpipe every inlined copy costs time in
+// every lane, whichever lanes take it.
 struct TruePath
 {
   int Parts;
   bool Straight; // the straight cubic is integrated (no part is made)
+  bool Planning; // the midpoint is not mapped yet: the first part maps it and decides Straight
   bool Whole;    // the part being made is the whole segment's, to be checked (PartsNeeded)
   vec4 Cubic;    // the straight cubic, or the part's
   vec3 AX[8];    // the cell's trilinear map, for parts
@@ -435,8 +436,7 @@ struct TruePath
   float Allowed; // the scalar error allowed along the segment
 };
 
-TruePath PlanTruePath(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, float L, vec4 straight,
-  float a[8], float frontTransmittance)
+TruePath PlanTruePath(Cell c, float L, vec4 straight, float frontTransmittance)
 {
   TruePath path;
   path.Parts = 1;
@@ -444,19 +444,21 @@ TruePath PlanTruePath(Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 
   TrilinearCoefficientsVec(c.X, path.AX);
   path.Size = length(c.X[6] - c.X[0]) + length(c.X[7] - c.X[1]);
   path.FStart = straight.x;
-  vec3 middle;
-  path.FMiddle = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, 0.5, straight, vec3(0.0), middle);
-  path.Bend = middle - mix(p0, p1, 0.5);
+  path.Bend = vec3(0.0);
+  path.FMiddle = 0.0;
   path.Allowed = AllowedScalarDeviation(
     PieceBudget(ErrorPerLength, 0.0, L, 0.0, frontTransmittance), L, CurvedSensitivity);
-  path.Straight = abs(path.FMiddle - EvaluateCubic(straight, 0.5)) <= path.Allowed; // straight enough
-  path.Whole = !path.Straight;
+  path.Straight = false;
+  path.Planning = true;
+  path.Whole = true;
   return path;
 }
 
 // Part k of the planned path: the cubic through the field at the start (carried from
 // the part before), at a third and two thirds of the part, and at its end (mapped back,
-// but for the last part's end, the exit's). Each point in one place of the shader.
+// but for the last part's end, the exit's); while planning, the ray's midpoint first,
+// which may show the straight cubic close enough (then returned, and no part is made).
+// Each point in one place of the shader.
 vec4 TruePathPart(inout TruePath path, int k, float a[8], vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1,
   vec4 straight)
 {
@@ -466,14 +468,29 @@ vec4 TruePathPart(inout TruePath path, int k, float a[8], vec3 o, vec3 d, float 
   samples[0] = path.FStart;
   samples[3] = EvaluateCubic(straight, 1.0);
   int mapped = k + 1 == path.Parts ? 2 : 3;
-  for (int i = 1; i <= mapped; ++i)
+  for (int i = path.Planning ? 0 : 1; i <= mapped; ++i)
   {
     vec3 p;
-    float lambda = i == 3 ? l1 : mix(l0, l1, float(i) / 3.0);
-    samples[i] = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, lambda, straight, path.Bend, p);
+    float lambda = i == 0 ? 0.5 : (i == 3 ? l1 : mix(l0, l1, float(i) / 3.0));
+    float f = FieldOnRay(a, path.AX, path.Size, o, d, t0, t1, p0, p1, lambda, straight, path.Bend, p);
+    if (i == 0)
+    {
+      path.FMiddle = f;
+      path.Bend = p - mix(p0, p1, 0.5);
+      path.Planning = false;
+      path.Straight = abs(f - EvaluateCubic(straight, 0.5)) <= path.Allowed; // straight enough
+      if (path.Straight)
+      {
+        break;
+      }
+    }
+    else
+    {
+      samples[i] = f;
+    }
   }
   path.FStart = samples[3];
-  return CubicThroughSamples(samples);
+  return path.Straight ? straight : CubicThroughSamples(samples);
 }
 
 // How many parts the whole segment's cubic asks for: its difference from the midpoint,
@@ -619,7 +636,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     // Compiled only where some cell is marked (a mesh without one pays nothing for it).
     if (CellScalars == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
     {
-      path = PlanTruePath(c, o, d, t0, t1, p0, p1, L, cubic, field, r.Acc.Transmittance);
+      path = PlanTruePath(c, L, cubic, r.Acc.Transmittance);
     }
 #endif
 #ifdef HV_SHADE
@@ -631,7 +648,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
       if (!path.Straight)
       {
         path.Cubic = TruePathPart(path, k, field, o, d, t0, t1, p0, p1, cubic);
-        int parts = path.Whole ? PartsNeeded(path) : 1;
+        int parts = path.Whole && !path.Straight ? PartsNeeded(path) : 1;
         path.Whole = false;
         if (parts > 1)
         {
@@ -642,7 +659,10 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
           continue;
         }
 #ifdef HV_SHADE
-        ShadePart(whole, float(k) / float(path.Parts), float(k + 1) / float(path.Parts));
+        if (!path.Straight)
+        {
+          ShadePart(whole, float(k) / float(path.Parts), float(k + 1) / float(path.Parts));
+        }
 #endif
       }
 #endif

@@ -114,6 +114,11 @@ def main():
                      "median_frame_s": median, "min_frame_s": min(values), "max_frame_s": max(values),
                      "ratio_to_composite": median / statistics.median(composite) if composite else None,
                      "ratio_to_own_composite": median / statistics.median(own) if own else None})
+    if not rows:
+        for key, error in failures.items():
+            print("FAILED", key, error, file=sys.stderr)
+        print("blend_cost.py: no run succeeded (is there a display? run under xvfb-run)", file=sys.stderr)
+        return 1
     with open(os.path.join(args.output, "results.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         writer.writeheader()
