@@ -82,7 +82,7 @@ public:
   /**
    * The absolute error allowed per pixel and channel of the premultiplied RGBA image
    * (the reference renderer's meaning). Default 1/512, half an 8-bit step (error control
-   * costs 1.1-1.6x the time of tolerance 0 on llvmpipe there; docs/error-control.md,
+   * costs 1.1-1.7x the time of tolerance 0 on llvmpipe there; docs/error-control.md,
    * section 5); 0: the fixed rule, whole chords, as before the tolerance existed. With a
    * tolerance, the resolve is compiled with error control (docs/error-control.md): the
    * adaptive method cuts each piece until its chords are close enough to the cubic,
