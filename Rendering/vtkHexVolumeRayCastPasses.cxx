@@ -19,6 +19,7 @@
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureUnitManager.h"
 #include "vtkVolume.h"
 #include "vtk_glew.h"
 
@@ -380,12 +381,13 @@ bool vtkHexVolumeRayCastPasses::SetContext(vtkRenderer* ren, std::string& error)
     this->Callback->RegisterGraphicsResources(window);
     this->SupportError.clear();
     this->Supported = IsSupported(window, this->SupportError);
-    GLint64 maxBlock = 0;
+    GLint64 maxBlock = 0, maxTexels = 0;
     GLint bindings = 0, computeBlocks = 0, fragmentBlocks = 0, vertexBlocks = 0, geometryBlocks = 0;
     GLint dedicatedKiB = 0;
     if (this->Supported)
     {
       glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxBlock);
+      glGetInteger64v(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
       glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &bindings);
       glGetIntegerv(GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS, &computeBlocks);
       glGetIntegerv(GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS, &fragmentBlocks);
@@ -399,6 +401,7 @@ bool vtkHexVolumeRayCastPasses::SetContext(vtkRenderer* ren, std::string& error)
       }
     }
     this->MaxStorageBlockSize = maxBlock;
+    this->MaxTextureBufferSize = maxTexels;
     this->MaxStorageBindings = bindings;
     this->MaxComputeStorageBlocks = computeBlocks;
     this->MaxFragmentStorageBlocks = fragmentBlocks;
@@ -511,6 +514,7 @@ void vtkHexVolumeRayCastPasses::ReleaseMeshArray(int array)
   {
     glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
   }
+  this->DeleteView(a.View);
   if (!a.Buffers.empty())
   {
     ++this->MeshLayoutVersion;
@@ -616,6 +620,7 @@ bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, con
     {
       glDeleteBuffers(static_cast<GLsizei>(a.Buffers.size()), a.Buffers.data());
     }
+    this->DeleteView(a.View);
     a.Buffers.assign(blocks, 0u);
     a.BlockBytes.assign(blocks, 0);
     a.RecordsPerBlock = perBlock;
@@ -648,7 +653,7 @@ std::string vtkHexVolumeRayCastPasses::MeshArrayDefinitions(int array, const cha
   }
   const MeshArray& a = this->MeshArrays[array];
   const std::string prefix = std::string("HV_") + name;
-  return Define((prefix + "_BINDING").c_str(), first) +
+  return Define((prefix + "_BINDING").c_str(), first) + Define((prefix + "_TEXTURE").c_str(), a.View.Texture ? 1 : 0) +
     Define((prefix + "_BLOCKS").c_str(), static_cast<long long>(std::max<size_t>(a.Buffers.size(), 1))) +
     Define((prefix + "_RECORDS").c_str(), static_cast<long long>(a.RecordsPerBlock));
 }
@@ -661,7 +666,86 @@ void vtkHexVolumeRayCastPasses::Upload(int binding, const void* data, size_t byt
   }
 }
 
-void vtkHexVolumeRayCastPasses::BindBuffers()
+bool vtkHexVolumeRayCastPasses::SetMeshArrayTexture(
+  int array, const char* sampler, unsigned int internalFormat, size_t texelBytes)
+{
+  MeshArray& a = this->MeshArrays[array];
+  const bool fits = this->Context && a.Buffers.size() == 1 && texelBytes > 0 &&
+    static_cast<long long>(a.BlockBytes[0] / texelBytes) <= this->MaxTextureBufferSize;
+  if (fits != (a.View.Texture != 0))
+  {
+    ++this->MeshLayoutVersion; // the shaders read the array the other way
+  }
+  if (!fits)
+  {
+    this->DeleteView(a.View);
+    return false;
+  }
+  if (!a.View.Texture)
+  {
+    glGenTextures(1, &a.View.Texture);
+  }
+  a.View.Format = internalFormat;
+  a.View.Sampler = sampler;
+  return true;
+}
+
+bool vtkHexVolumeRayCastPasses::TablesFitTextures() const
+{
+  for (int binding : { TransferFunctionBinding, PsiBinding, TableBinding })
+  {
+    if (static_cast<long long>(this->BufferBytes[binding] / sizeof(float)) > this->MaxTextureBufferSize)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+void vtkHexVolumeRayCastPasses::BindView(BufferView& view, unsigned int buffer, vtkShaderProgram* program)
+{
+  if (!view.Texture || !buffer || !program->IsUniformUsed(view.Sampler.c_str()))
+  {
+    return;
+  }
+  if (view.Unit < 0)
+  {
+    view.Unit = this->Context->GetTextureUnitManager()->Allocate();
+    if (view.Unit < 0)
+    {
+      vtkGenericWarningMacro("No texture unit is left for " << view.Sampler << "; the image is wrong.");
+      return;
+    }
+    // Attached here, on its own unit, so that no other unit's binding changes; again on
+    // every frame, as the buffer may have been reallocated since.
+    this->Context->GetState()->vtkglActiveTexture(GL_TEXTURE0 + view.Unit);
+    glBindTexture(GL_TEXTURE_BUFFER, view.Texture);
+    glTexBuffer(GL_TEXTURE_BUFFER, view.Format, buffer);
+  }
+  program->SetUniformi(view.Sampler.c_str(), view.Unit);
+}
+
+void vtkHexVolumeRayCastPasses::UnbindView(BufferView& view)
+{
+  if (view.Unit >= 0)
+  {
+    this->Context->GetState()->vtkglActiveTexture(GL_TEXTURE0 + view.Unit);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    this->Context->GetTextureUnitManager()->Free(view.Unit);
+    view.Unit = -1;
+  }
+}
+
+void vtkHexVolumeRayCastPasses::DeleteView(BufferView& view)
+{
+  if (this->Context && view.Texture)
+  {
+    glDeleteTextures(1, &view.Texture);
+  }
+  view = BufferView();
+}
+
+void vtkHexVolumeRayCastPasses::BindBuffers(vtkShaderProgram* program)
 {
   for (int b = 0; b < NumberOfBindings; ++b)
   {
@@ -676,10 +760,38 @@ void vtkHexVolumeRayCastPasses::BindBuffers()
     }
   }
   glBindImageTexture(0, this->HeadTexture, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+  for (MeshArray& a : this->MeshArrays)
+  {
+    this->BindView(a.View, a.Buffers.size() == 1 ? a.Buffers[0] : 0u, program);
+  }
+  // The views the hexahedral resolve reads (HV_TABLE_TEXTURES); the other shaders
+  // declare none of these samplers and read the storage buffers.
+  const int tables[] = { TransferFunctionBinding, PsiBinding, TableBinding };
+  const char* samplers[] = { "TFNodesTexture", "PsiTableTexture", "VisibleCellsTexture" };
+  const GLenum formats[] = { GL_R32F, GL_R32F, GL_R32UI };
+  for (int k = 0; k < 3; ++k)
+  {
+    BufferView& view = this->TableViews[k];
+    if (!view.Texture && this->Buffers[tables[k]])
+    {
+      glGenTextures(1, &view.Texture);
+      view.Format = formats[k];
+      view.Sampler = samplers[k];
+    }
+    this->BindView(view, this->Buffers[tables[k]], program);
+  }
 }
 
 void vtkHexVolumeRayCastPasses::UnbindBuffers()
 {
+  for (MeshArray& a : this->MeshArrays)
+  {
+    this->UnbindView(a.View);
+  }
+  for (BufferView& view : this->TableViews)
+  {
+    this->UnbindView(view);
+  }
   const int bindings = NumberOfBindings + this->GetNumberOfMeshBlocks();
   for (int b = 0; b < bindings; ++b)
   {
@@ -894,7 +1006,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
       return false;
     }
     prepare(boundary);
-    this->BindBuffers();
+    this->BindBuffers(boundary);
     state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     state->vtkglDisable(GL_BLEND);
     // Fragments where the pixel centre is covered (the ray the shader intersects),
@@ -987,7 +1099,7 @@ bool vtkHexVolumeRayCastPasses::Render(vtkRenderer* ren, const Shaders& shaders,
       this->DepthTexture->Activate();
       resolve->SetUniformi("DepthTexture", this->DepthTexture->GetTextureUnit());
     }
-    this->BindBuffers();
+    this->BindBuffers(resolve);
     state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     state->vtkglEnable(GL_BLEND);
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -1105,7 +1217,7 @@ bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, int wi
   prepare(resolve);
   resolve->SetUniformi("StepsPerDispatch", kStepsPerDispatch);
   resolve->SetUniformi("SampleSpacing", spacing);
-  this->BindBuffers();
+  this->BindBuffers(resolve);
   glBindImageTexture(1, this->ResultTexture, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   const GLuint zero = 0;
   const GLintptr suspendedOffset = SuspendedRays * sizeof(GLuint);
@@ -1173,6 +1285,10 @@ void vtkHexVolumeRayCastPasses::Release()
   this->Programs.clear();
   this->Composite = nullptr;
   this->ReleaseMeshArrays();
+  for (BufferView& view : this->TableViews)
+  {
+    this->DeleteView(view);
+  }
   if (this->Context)
   {
     for (GLuint b : this->Buffers)

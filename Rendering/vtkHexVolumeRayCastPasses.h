@@ -236,6 +236,22 @@ public:
    */
   bool UploadMeshArray(int array, const char* name, const void* data, size_t records, size_t recordBytes,
     bool inResolve, bool inBoundary, long long cap, Stages stages, std::string& error);
+  /**
+   * Read mesh array `array` in the shaders through a buffer texture, the sampler
+   * uniform `sampler`, texels of `internalFormat` (`texelBytes` each) over the array's
+   * storage buffer (no copy): on llvmpipe a texel fetch costs a third of the
+   * storage-buffer loads of the same data (docs/hexahedral-ray-casting.md, section 10).
+   * Only an array of one block within GL_MAX_TEXTURE_BUFFER_SIZE texels gets one
+   * (false otherwise: the shaders read the storage block); MeshArrayDefinitions() says
+   * which (HV_<name>_TEXTURE). Call after UploadMeshArray.
+   */
+  bool SetMeshArrayTexture(int array, const char* sampler, unsigned int internalFormat, size_t texelBytes);
+  /// Whether the transfer function's nodes (TransferFunctionBinding), the psi table
+  /// (PsiBinding) and the table (TableBinding), as uploaded, fit buffer textures
+  /// (GL_MAX_TEXTURE_BUFFER_SIZE words): then a shader may read them through the
+  /// samplers TFNodesTexture, PsiTableTexture (r32f) and VisibleCellsTexture (r32ui),
+  /// which BindBuffers binds where a program uses them.
+  bool TablesFitTextures() const;
   /// Release every mesh array (a mapper about to upload a new mesh).
   void ReleaseMeshArrays();
   /// Release mesh array `array` only (one a mapper no longer needs: its blocks, and
@@ -343,8 +359,20 @@ private:
   void ReadPassTimes();
   void CaptureDepth(int x0, int y0, int width, int height);
   void ReleaseDepth();
-  void BindBuffers();
+  void BindBuffers(vtkShaderProgram* program);
   void UnbindBuffers();
+  // A buffer texture over a storage buffer (the same memory), bound to a texture unit
+  // of the window's while the passes run.
+  struct BufferView
+  {
+    unsigned int Texture = 0;
+    unsigned int Format = 0;
+    std::string Sampler;
+    int Unit = -1;
+  };
+  void BindView(BufferView& view, unsigned int buffer, vtkShaderProgram* program);
+  void UnbindView(BufferView& view);
+  void DeleteView(BufferView& view);
   void UploadBuffer(int binding, const void* data, size_t bytes);
   static bool AllocateBuffer(unsigned int& buffer, const void* data, size_t bytes);
 
@@ -355,6 +383,7 @@ private:
     size_t RecordsPerBlock = 0; // 0: a single block
     bool InResolve = false;
     bool InBoundary = false;
+    BufferView View; // over the single block (SetMeshArrayTexture)
   };
 
   vtkWeakPointer<vtkOpenGLRenderWindow> Context;
@@ -362,6 +391,7 @@ private:
   std::map<std::string, ProgramPair> Programs; // owned by the window's shader cache
   unsigned int Buffers[NumberOfBindings] = {};
   size_t BufferBytes[NumberOfBindings] = {};
+  BufferView TableViews[3]; // the transfer function's, the psi table's, the table's
   MeshArray MeshArrays[kMaxMeshArrays];
   unsigned long MeshLayoutVersion = 0;
   unsigned int HeadTexture = 0;
@@ -378,6 +408,7 @@ private:
   vtkSmartPointer<vtkOpenGLFramebufferObject> DepthFramebuffer;
   int DepthSize[2] = { 0, 0 };
   long long MaxStorageBlockSize = 0;
+  long long MaxTextureBufferSize = 0; // GL_MAX_TEXTURE_BUFFER_SIZE, texels
   int MaxStorageBindings = 0;       // GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS
   int MaxComputeStorageBlocks = 0;  // GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS
   int MaxFragmentStorageBlocks = 0; // GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS

@@ -124,6 +124,16 @@ public:
   int DefinedOrder = -1;
   bool DefinedErrorControl = false;
   bool DefinedTruePath = false;
+  // Cells the walk must treat apart, compiled in only where the mesh has them (on
+  // llvmpipe code costs every lane whether any lane runs it): collapsed edges (their
+  // segments mapped back to the cell) and faces with a repeated corner (their entry
+  // found again on the cell's own parametrisation).
+  bool HasCollapsedCells = false;
+  bool HasRepeatedCorners = false;
+  bool DefinedCollapsedCells = false;
+  bool DefinedRepeatedCorners = false;
+  int DefinedCellScalars = -1; // the variant's: cell data, or point data
+  int DefinedTableTextures = -1;
   int DefinedBlendMode = -1;
   bool DefinedShade = false;
   // ISOSURFACE_BLEND: the volume property's iso-values, ascending, without repeats.
@@ -345,9 +355,16 @@ bool vtkHexahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   {
     cellData[i] = static_cast<uint32_t>(cellPoints[i]);
   }
+  this->Impl->HasCollapsedCells = false;
+  this->Impl->HasRepeatedCorners = false;
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     const uint32_t code = CellCode(&cellPoints[8 * c], orientation[c]);
+    this->Impl->HasCollapsedCells |= (code & kCollapsedBit) != 0u;
+    for (int f = 0; f < 6; ++f)
+    {
+      this->Impl->HasRepeatedCorners |= ((code >> (4 * f)) & kFaceRepeatedCorner) != 0u;
+    }
     for (int k = 0; k < 8; ++k)
     {
       cellData[8 * c + k] |= ((code >> (4 * k)) & 15u) << kIdBits;
@@ -384,6 +401,12 @@ bool vtkHexahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   {
     return false;
   }
+  // The resolve reads these on every step of every ray: through buffer textures where
+  // they fit one (the boundary faces stay storage, read once per face).
+  Passes& passes = this->GetPasses();
+  passes.SetMeshArrayTexture(PointsArray, "PointsTexture", GL_RGB32F, 3 * sizeof(float));
+  passes.SetMeshArrayTexture(CellsArray, "CellsTexture", GL_RGBA32UI, 4 * sizeof(uint32_t));
+  passes.SetMeshArrayTexture(NeighborsArray, "NeighborsTexture", GL_R32I, sizeof(int32_t));
   this->Impl->NumberOfBoundaryFaces = static_cast<vtkIdType>(boundary.size());
   for (int k = 0; k < 6; ++k)
   {
@@ -405,8 +428,12 @@ bool vtkHexahedralRayCastMapper::UploadScalars(vtkDataArray* array, int associat
   const std::vector<double>& scalars = mesh->GetScalars();
   std::vector<float> scalarData(scalars.size());
   std::transform(scalars.begin(), scalars.end(), scalarData.begin(), [this](double s) { return this->MapScalar(s); });
-  return this->UploadMeshArray(
-    ScalarsArray, "scalars", scalarData.data(), scalarData.size(), sizeof(float), true);
+  if (!this->UploadMeshArray(ScalarsArray, "scalars", scalarData.data(), scalarData.size(), sizeof(float), true))
+  {
+    return false;
+  }
+  this->GetPasses().SetMeshArrayTexture(ScalarsArray, "ScalarsTexture", GL_R32F, sizeof(float));
+  return true;
 }
 
 // Empty space: one bit per cell, set when the transfer function gives the cell's scalar
@@ -522,8 +549,11 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   const bool errorControl = this->ErrorTolerance > 0.0;
   const bool truePath = errorControl && impl.NumberOfCurvedCells > 0;
   const unsigned long layout = this->GetMeshLayoutVersion();
+  const int tableTextures = this->GetPasses().TablesFitTextures() ? 1 : 0;
   if (impl.DefinedMethod == this->IntegrationMethod && impl.DefinedOrder == this->QuadratureOrder &&
     impl.DefinedErrorControl == errorControl && impl.DefinedTruePath == truePath && impl.DefinedLayout == layout &&
+    impl.DefinedCollapsedCells == impl.HasCollapsedCells && impl.DefinedRepeatedCorners == impl.HasRepeatedCorners &&
+    impl.DefinedCellScalars == (impl.Mesh->GetCellScalars() ? 1 : 0) && impl.DefinedTableTextures == tableTextures &&
     impl.DefinedBlendMode == this->BlendMode && impl.DefinedShade == impl.Shade)
   {
     return impl.Definitions;
@@ -568,6 +598,16 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   {
     d += Passes::Define("HV_TRUE_PATH", 1); // some cell is curved (AppendCurvedCells)
   }
+  d += Passes::Define("HV_CELL_SCALARS", impl.Mesh->GetCellScalars() ? 1 : 0);
+  d += Passes::Define("HV_TABLE_TEXTURES", tableTextures);
+  if (impl.HasCollapsedCells)
+  {
+    d += Passes::Define("HV_COLLAPSED_CELLS", 1);
+  }
+  if (impl.HasRepeatedCorners)
+  {
+    d += Passes::Define("HV_REPEATED_CORNERS", 1);
+  }
   d += Passes::Define("HV_BLEND_COMPOSITE", vtkVolumeMapper::COMPOSITE_BLEND);
   d += Passes::Define("HV_BLEND_MAXIMUM", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND);
   d += Passes::Define("HV_BLEND_MINIMUM", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND);
@@ -584,6 +624,10 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
   impl.Definitions = d;
   impl.DefinedErrorControl = errorControl;
   impl.DefinedTruePath = truePath;
+  impl.DefinedCollapsedCells = impl.HasCollapsedCells;
+  impl.DefinedRepeatedCorners = impl.HasRepeatedCorners;
+  impl.DefinedCellScalars = impl.Mesh->GetCellScalars() ? 1 : 0;
+  impl.DefinedTableTextures = tableTextures;
   impl.DefinedMethod = this->IntegrationMethod;
   impl.DefinedOrder = this->QuadratureOrder;
   impl.DefinedLayout = layout;
@@ -592,7 +636,6 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
 
 void vtkHexahedralRayCastMapper::SetShaderParameters(vtkShaderProgram* program)
 {
-  program->SetUniformi("CellScalars", this->Impl->Mesh->GetCellScalars() ? 1 : 0);
   program->SetUniformf("PatchSlack", 1e-4f);
   this->SetBlendParameters(program);
   this->SetShadingParameters(program);

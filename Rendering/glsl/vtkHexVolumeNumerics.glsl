@@ -2,12 +2,17 @@
 // Same functions, same names, same steps in the same order (the C++ templates are
 // run in float by the tests to stand in for this file). Included into the shaders
 // at //VTK::HexVolumeNumerics::Dec. Needs, declared by the including shader:
-//   TFNodes (SSBO: per node s, tau, r, g, b), NumberOfNodes, PsiTable (SSBO), PsiTableSize.
+//   TFNodes (SSBO: per node s, tau, r, g, b), NumberOfNodes, PsiTable (SSBO), PsiTableSize;
+//   or, where it reads them otherwise, HV_TF_FLOAT(k) and HV_PSI_ENTRY(k) for their k-th floats.
 // Compiled features, #defined by the mapper (vtkHexahedralRayCastMapper): the
 // integration method HV_INTEGRATION_METHOD (HV_QUADRATURE or HV_ADAPTIVE_LINEAR) and
 // the Gauss-Legendre rule HV_QUADRATURE_ORDER, HV_QUADRATURE_NODES and
 // HV_QUADRATURE_WEIGHTS (comma-separated, from the C++ table). A shader that
 // integrates no cubic piece gets the one-point rule (and its error factor, 1/12).
+#ifndef HV_TF_FLOAT
+#define HV_TF_FLOAT(k) TFNodes[k]
+#define HV_PSI_ENTRY(k) PsiTable[k]
+#endif
 #ifndef HV_QUADRATURE_ORDER
 #define HV_QUADRATURE_ORDER 1
 #define HV_QUADRATURE_NODES 0.0
@@ -284,7 +289,7 @@ float NodeScalar(int i)
 #ifdef HV_PROFILE
   ProfileNodeReads += 1u;
 #endif
-  return TFNodes[5 * i];
+  return HV_TF_FLOAT(5 * i);
 }
 
 int IntervalStartingAt(float s, bool increasing)
@@ -340,9 +345,9 @@ TransferFunctionNode LoadNode(int i)
   ProfileNodeReads += 5u;
 #endif
   TransferFunctionNode node;
-  node.Scalar = TFNodes[5 * i];
-  node.Tau = TFNodes[5 * i + 1];
-  node.Kappa = vec3(TFNodes[5 * i + 2], TFNodes[5 * i + 3], TFNodes[5 * i + 4]);
+  node.Scalar = HV_TF_FLOAT(5 * i);
+  node.Tau = HV_TF_FLOAT(5 * i + 1);
+  node.Kappa = vec3(HV_TF_FLOAT(5 * i + 2), HV_TF_FLOAT(5 * i + 3), HV_TF_FLOAT(5 * i + 4));
   return node;
 }
 
@@ -729,10 +734,10 @@ float LookupPsi(float tauFrontTimesD, float tauBackTimesD)
 #ifdef HV_PROFILE
   ProfilePsiReads += 4u;
 #endif
-  float p00 = PsiTable[j0 * size + i0];
-  float p10 = PsiTable[j0 * size + i0 + 1];
-  float p01 = PsiTable[(j0 + 1) * size + i0];
-  float p11 = PsiTable[(j0 + 1) * size + i0 + 1];
+  float p00 = HV_PSI_ENTRY(j0 * size + i0);
+  float p10 = HV_PSI_ENTRY(j0 * size + i0 + 1);
+  float p01 = HV_PSI_ENTRY((j0 + 1) * size + i0);
+  float p11 = HV_PSI_ENTRY((j0 + 1) * size + i0 + 1);
   return (1.0 - v) * ((1.0 - u) * p00 + u * p10) + v * ((1.0 - u) * p01 + u * p11);
 }
 

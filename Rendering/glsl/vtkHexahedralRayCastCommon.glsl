@@ -4,8 +4,13 @@
 // mesh centre. Each array is HV_<NAME>_BLOCKS storage blocks: one, unless it is larger
 // than a block may be (vtkHexVolumeRayCastPasses::UploadMeshArray); the shaders read it
 // through the functions below (PointAt, CellWord, NeighborWord, ScalarAt, BoundaryFace).
+// An array of one block is read through a buffer texture over it where the mapper made
+// one (HV_<NAME>_TEXTURE): on llvmpipe a texel fetch costs a third of the storage loads
+// of the same data (docs/hexahedral-ray-casting.md, section 10).
 //VTK::RayCastStorageCommon::Dec
-#if HV_POINTS_BLOCKS == 1
+#if HV_POINTS_TEXTURE
+uniform samplerBuffer PointsTexture; // rgb32f, one texel per point
+#elif HV_POINTS_BLOCKS == 1
 layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float Points[]; };
 #else
 layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float Points[]; } PointsBlocks[HV_POINTS_BLOCKS];
@@ -17,18 +22,24 @@ layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { float
 // repeated corner (HV_FACE_REPEATED_CORNER); then HV_INVERTED_BIT (left-handed
 // ordering), HV_DEGENERATE_BIT (no volume) and HV_COLLAPSED_BIT (an edge collapsed: a
 // wedge, pyramid or tetrahedron written as a hexahedron).
-#if HV_CELLS_BLOCKS == 1
+#if HV_CELLS_TEXTURE
+uniform usamplerBuffer CellsTexture; // rgba32ui, two texels per cell
+#elif HV_CELLS_BLOCKS == 1
 layout(std430, binding = HV_CELLS_BINDING) readonly buffer CellsBuffer { uint Cells[]; };
 #else
 layout(std430, binding = HV_CELLS_BINDING) readonly buffer CellsBuffer { uint Cells[]; } CellsBlocks[HV_CELLS_BLOCKS];
 #endif
 // 6 per cell: (neighbour << 3) | neighbour's face, or -1 on the boundary.
-#if HV_NEIGHBORS_BLOCKS == 1
+#if HV_NEIGHBORS_TEXTURE
+uniform isamplerBuffer NeighborsTexture; // r32i
+#elif HV_NEIGHBORS_BLOCKS == 1
 layout(std430, binding = HV_NEIGHBORS_BINDING) readonly buffer NeighborsBuffer { int Neighbors[]; };
 #else
 layout(std430, binding = HV_NEIGHBORS_BINDING) readonly buffer NeighborsBuffer { int Neighbors[]; } NeighborsBlocks[HV_NEIGHBORS_BLOCKS];
 #endif
-#if HV_SCALARS_BLOCKS == 1
+#if HV_SCALARS_TEXTURE
+uniform samplerBuffer ScalarsTexture; // r32f
+#elif HV_SCALARS_BLOCKS == 1
 layout(std430, binding = HV_SCALARS_BINDING) readonly buffer ScalarsBuffer { float Scalars[]; };
 #else
 layout(std430, binding = HV_SCALARS_BINDING) readonly buffer ScalarsBuffer { float Scalars[]; } ScalarsBlocks[HV_SCALARS_BLOCKS];
@@ -45,7 +56,9 @@ layout(std430, binding = HV_BOUNDARY_BINDING) readonly buffer BoundaryBuffer { u
 
 vec3 PointAt(uint id)
 {
-#if HV_POINTS_BLOCKS == 1
+#if HV_POINTS_TEXTURE
+  return texelFetch(PointsTexture, int(id)).xyz;
+#elif HV_POINTS_BLOCKS == 1
   return vec3(Points[3u * id], Points[3u * id + 1u], Points[3u * id + 2u]);
 #else
   vec3 x = vec3(0.0);
@@ -60,7 +73,9 @@ vec3 PointAt(uint id)
 // Word k of cell `cell` (its k-th point id and facts).
 uint CellWord(uint cell, uint k)
 {
-#if HV_CELLS_BLOCKS == 1
+#if HV_CELLS_TEXTURE
+  return texelFetch(CellsTexture, int(2u * cell + k / 4u))[k % 4u];
+#elif HV_CELLS_BLOCKS == 1
   return Cells[8u * cell + k];
 #else
   uint word = 0u;
@@ -74,7 +89,9 @@ uint CellWord(uint cell, uint k)
 // The neighbour of cell `cell` across face `face`.
 int NeighborWord(uint cell, uint face)
 {
-#if HV_NEIGHBORS_BLOCKS == 1
+#if HV_NEIGHBORS_TEXTURE
+  return texelFetch(NeighborsTexture, int(6u * cell + face)).x;
+#elif HV_NEIGHBORS_BLOCKS == 1
   return Neighbors[6u * cell + face];
 #else
   int word = -1;
@@ -85,10 +102,12 @@ int NeighborWord(uint cell, uint face)
 #endif
 }
 
-// The scalar of point (or cell, with CellScalars) `i`.
+// The scalar of point (or cell, with HV_CELL_SCALARS) `i`.
 float ScalarAt(uint i)
 {
-#if HV_SCALARS_BLOCKS == 1
+#if HV_SCALARS_TEXTURE
+  return texelFetch(ScalarsTexture, int(i)).x;
+#elif HV_SCALARS_BLOCKS == 1
   return Scalars[i];
 #else
   float s = 0.0;
@@ -114,21 +133,35 @@ uint BoundaryFace(uint i)
 }
 #endif
 
+// The transfer function's nodes and the psi table, read through buffer textures over
+// their storage buffers where they fit one (as the mesh arrays, above).
+#if HV_TABLE_TEXTURES
+uniform samplerBuffer TFNodesTexture;  // r32f
+uniform samplerBuffer PsiTableTexture; // r32f
+#define HV_TF_FLOAT(k) texelFetch(TFNodesTexture, k).x
+#define HV_PSI_ENTRY(k) texelFetch(PsiTableTexture, k).x
+#else
 layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
 layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
+#endif
 // One bit per cell: the transfer function gives its scalar range some extinction
 // (vtkHexahedralRayCastMapper::UploadTables). Without it the cell is empty space.
+#if HV_TABLE_TEXTURES
+uniform usamplerBuffer VisibleCellsTexture; // r32ui
+#define HV_VISIBLE_CELLS_WORD(k) texelFetch(VisibleCellsTexture, int(k)).x
+#else
 layout(std430, binding = HV_VISIBLE_CELLS_BINDING) readonly buffer VisibleCellsBuffer { uint VisibleCells[]; };
+#define HV_VISIBLE_CELLS_WORD(k) VisibleCells[k]
+#endif
 
 bool CellIsVisible(uint cell)
 {
-  return ((VisibleCells[cell >> 5] >> (cell & 31u)) & 1u) != 0u;
+  return ((HV_VISIBLE_CELLS_WORD(cell >> 5) >> (cell & 31u)) & 1u) != 0u;
 }
 //VTK::RayCastListCommon::Dec
 
 uniform int NumberOfNodes;
 uniform int PsiTableSize;
-uniform int CellScalars;
 uniform float PatchSlack;
 
 //VTK::HexVolumeNumerics::Dec
@@ -146,9 +179,17 @@ Cell LoadCell(uint cell)
 {
   Cell c;
   c.Code = 0u;
+#if HV_CELLS_TEXTURE
+  uvec4 low = texelFetch(CellsTexture, int(2u * cell));
+  uvec4 high = texelFetch(CellsTexture, int(2u * cell + 1u));
+#endif
   for (int k = 0; k < 8; ++k)
   {
+#if HV_CELLS_TEXTURE
+    uint word = (k < 4 ? low : high)[k & 3];
+#else
     uint word = CellWord(cell, uint(k));
+#endif
     uint id = word & HV_ID_MASK;
     c.Code |= (word >> HV_ID_BITS) << (4 * k);
     c.Ids[k] = id;
@@ -213,6 +254,26 @@ Face CellFace(Cell c, int face)
 {
   return MakeFace(face, FaceFacts(c.Code, face), c.X[kHexFaces[4 * face]], c.X[kHexFaces[4 * face + 1]],
     c.X[kHexFaces[4 * face + 2]], c.X[kHexFaces[4 * face + 3]]);
+}
+
+// Corner k of face `face` (known only at run time) of a loaded cell, selected among
+// constant indices: c.X stays in registers (see MakeFace).
+vec3 FaceCornerAt(Cell c, int face, int k)
+{
+  vec3 x = c.X[kHexFaces[20 + k]];
+  x = face == 4 ? c.X[kHexFaces[16 + k]] : x;
+  x = face == 3 ? c.X[kHexFaces[12 + k]] : x;
+  x = face == 2 ? c.X[kHexFaces[8 + k]] : x;
+  x = face == 1 ? c.X[kHexFaces[4 + k]] : x;
+  return face == 0 ? c.X[kHexFaces[k]] : x;
+}
+
+// Face `face` (known only at run time) of a loaded cell, without reading the mesh
+// buffers again: on llvmpipe a gather costs every lane of the vector, taken or not.
+Face LoadedCellFace(Cell c, int face)
+{
+  return MakeFace(face, FaceFacts(c.Code, face), FaceCornerAt(c, face, 0), FaceCornerAt(c, face, 1),
+    FaceCornerAt(c, face, 2), FaceCornerAt(c, face, 3));
 }
 
 // Face `face` of cell `cell` read from the mesh buffers, for a face known only at run

@@ -26,13 +26,12 @@ uniform float UnitDistance; // the transfer function's (the non-composite blend 
 bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0, vec3 p1, out vec4 cubic,
   out float a[8])
 {
-  if (CellScalars != 0)
-  {
-    float s = ScalarAt(cell);
-    cubic = vec4(s, 0.0, 0.0, 0.0);
-    a = float[8](s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    return !(isnan(s) || isinf(s));
-  }
+#if HV_CELL_SCALARS
+  float s = ScalarAt(cell);
+  cubic = vec4(s, 0.0, 0.0, 0.0);
+  a = float[8](s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+  return !(isnan(s) || isinf(s));
+#else
   float f[8];
   bool finite = true;
   for (int k = 0; k < 8; ++k)
@@ -42,6 +41,7 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
   }
   TrilinearCoefficients(f, a);
   cubic = CubicAlongSegment(a, p0, p1 - p0);
+#ifdef HV_COLLAPSED_CELLS
   if (c.Collapsed)
   {
     vec3 ax[8];
@@ -59,7 +59,9 @@ bool SegmentCubic(uint cell, Cell c, vec3 o, vec3 d, float t0, float t1, vec3 p0
     }
     cubic = CubicThroughSamples(samples);
   }
+#endif
   return finite;
+#endif
 }
 
 #ifdef HV_ERROR_CONTROL
@@ -68,7 +70,7 @@ uniform float IntegrationTolerance; // the share of the tolerance the integratio
 uniform vec3 MeshBoundsMin;         // the mesh's bounding box, centred model coordinates
 uniform vec3 MeshBoundsMax;
 uniform float CurvedSensitivity;    // the transfer function's largest ScalarSensitivity
-uniform int CurvedCellsOffset;      // first word of the curved-cell bits in VisibleCells
+uniform int CurvedCellsOffset;      // first word of the curved-cell bits after the visible bits
 const int kMaxCurvedParts = 16;
 
 // The ray's budget per unit of world length: half the integration's share of the
@@ -96,7 +98,7 @@ float RayErrorPerLength(vec3 o, vec3 d, float worldLength, float tMax)
 // largest ScalarSensitivity; 0 for a cell that is straight enough for any ray.
 float CellCurvature(uint cell)
 {
-  uint code = (VisibleCells[uint(CurvedCellsOffset) + (cell >> 1)] >> ((cell & 1u) * 16u)) & 0xffffu;
+  uint code = (HV_VISIBLE_CELLS_WORD(uint(CurvedCellsOffset) + (cell >> 1)) >> ((cell & 1u) * 16u)) & 0xffffu;
   return code == 0u ? 0.0 : exp2((float(code) - 32768.0) / 64.0);
 }
 
@@ -146,14 +148,14 @@ const int kCrossingRescue = 2;
 const float kRescuePatchSlack = 1e-2;
 
 // The running choice of NextCrossing: the best crossing so far and the fallback.
+// Only (t, u, v) and the face are kept per hit: the parametric point is computed once,
+// for the face chosen (on llvmpipe a masked assignment costs every lane every time).
 struct CrossingChoice
 {
   vec3 Best; // (t, u, v)
   int BestIndex;
-  vec3 BestParametric; // the hit in the cell's parametric coordinates
   vec3 Fallback;
   int FallbackIndex;
-  vec3 FallbackParametric;
 };
 
 void ConsiderHit(inout CrossingChoice choice, vec3 h, int f, Face face, float outward, float slack, int entryFace,
@@ -170,14 +172,12 @@ void ConsiderHit(inout CrossingChoice choice, vec3 h, int f, Face face, float ou
   {
     choice.Best = h;
     choice.BestIndex = f;
-    choice.BestParametric = FaceParametric(face, h.yz);
   }
   else if (f != entryFace && (forward ? h.x > choice.Fallback.x : h.x < choice.Fallback.x) &&
     abs(h.x - t0) <= fallbackWindow)
   {
     choice.Fallback = h;
     choice.FallbackIndex = f;
-    choice.FallbackParametric = FaceParametric(face, h.yz);
   }
 }
 
@@ -224,16 +224,16 @@ int NextCrossing(Cell c, int entryFace, vec3 o, vec3 d, float t0, bool forward, 
   ConsiderFace(choice, c, 4, entryFace, o, d, t0, forward, mode, fallbackWindow);
   ConsiderFace(choice, c, 5, entryFace, o, d, t0, forward, mode, fallbackWindow);
   best = choice.Best;
-  bestParametric = choice.BestParametric;
   int bestIndex = choice.BestIndex;
   if (bestIndex < 0 && choice.FallbackIndex >= 0)
   {
     best = choice.Fallback;
     bestIndex = choice.FallbackIndex;
-    bestParametric = choice.FallbackParametric;
   }
+  bestParametric = vec3(0.0);
   if (bestIndex >= 0)
   {
+    bestParametric = FaceParametricAt(c.Code, bestIndex, best.yz);
     best.x = forward ? max(best.x, t0) : min(best.x, t0);
   }
   return bestIndex;
@@ -566,15 +566,17 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     // (docs/hexahedral-ray-casting.md, section 3): there the entry is found again on
     // this cell's own parametrisation of the face, at the hit nearest t0.
     vec2 uv = r.EntryUV;
+#ifdef HV_REPEATED_CORNERS
     if (FaceHasRepeatedCorner(c.Code, r.EntryFace))
     {
       vec3 hit0, hit1;
-      int hits = IntersectFace(o, d, LoadFace(cell, r.EntryFace), hit0, hit1);
+      int hits = IntersectFace(o, d, LoadedCellFace(c, r.EntryFace), hit0, hit1);
       if (hits > 0)
       {
         uv = hits > 1 && abs(hit1.x - t0) < abs(hit0.x - t0) ? hit1.yz : hit0.yz;
       }
     }
+#endif
     p0 = FaceParametricAt(c.Code, r.EntryFace, uv);
   }
   // Strict first for a stalled ray, then the normal test, then (not at a boundary
@@ -634,7 +636,7 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     path.Cubic = cubic;
 #ifdef HV_TRUE_PATH
     // Compiled only where some cell is marked (a mesh without one pays nothing for it).
-    if (CellScalars == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
+    if (HV_CELL_SCALARS == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
     {
       path = PlanTruePath(c, L, cubic, r.Acc.Transmittance);
     }
