@@ -146,9 +146,14 @@ def aim_camera(camera, bounds):
 # ----------------------------------------------------------------------------
 # Methods: each returns (mapper, property, preprocessing seconds, statistics function)
 
+# The hexahedral methods' error tolerance where a series does not set one (--error-tolerance;
+# None: the mapper's default).
+SERIES_TOLERANCE = None
+
+
 def hexahedral(order=None, tolerance=None):
-    """The hexahedral mapper: adaptive linear (order None) or quadrature; the mapper's
-    default error tolerance unless `tolerance` is given."""
+    """The hexahedral mapper: adaptive linear (order None) or quadrature; at `tolerance`,
+    else SERIES_TOLERANCE, else the mapper's default error tolerance."""
     def make(grid, array, prop):
         mapper = hexvolume.vtkHexahedralRayCastMapper()
         mapper.SetInputData(grid)
@@ -157,8 +162,9 @@ def hexahedral(order=None, tolerance=None):
         else:
             mapper.SetIntegrationMethodToQuadrature()
             mapper.SetQuadratureOrder(order)
-        if tolerance is not None:
-            mapper.SetErrorTolerance(tolerance)
+        chosen = tolerance if tolerance is not None else SERIES_TOLERANCE
+        if chosen is not None:
+            mapper.SetErrorTolerance(chosen)
         select(mapper, array)
         return mapper, prop, 0.0, lambda: hexvolume_stats(mapper, mapper.GetUploadedBytesPerCell())
     return make
@@ -1120,6 +1126,9 @@ def main():
     parser.add_argument("--data", default=os.environ.get("HEXVOLUME_DATA_DIR", os.path.join(REPO, "..", "shared", "data")))
     parser.add_argument("--size", type=int, help="image size for the accuracy series (default 512; quick 256)")
     parser.add_argument("--methods", help="comma-separated subset of method names")
+    parser.add_argument("--error-tolerance", type=float,
+                        help="the hexahedral methods' error tolerance where a series does not set one "
+                             "(default: the mapper's, 1/512; 0: the fixed rule, as before issue #19)")
     parser.add_argument("--datasets", help="comma-separated subset of builtin,bluntfin,disk_out_ref,office")
     parser.add_argument("--series", default="accuracy,gpu-match,cli-match,scaling,long-rays,tolerance",
                         help="comma-separated subset of accuracy,gpu-match,cli-match,scaling,long-rays,tolerance,"
@@ -1135,6 +1144,8 @@ def main():
     parser.add_argument("--cli-dataset", default="disk_out_ref",
                         help="dataset of the cli-match series, one of the accuracy series' (default disk_out_ref)")
     args = parser.parse_args()
+    global SERIES_TOLERANCE
+    SERIES_TOLERANCE = args.error_tolerance
 
     if args.smoke:
         names, size, frames = ["builtin"], 64, 2
@@ -1343,10 +1354,11 @@ def main():
 
     command = "scripts/bench " + " ".join(sys.argv[1:])
     header = ("Benchmark: `%s` at commit %s, %s, OpenGL renderer: %s, %d CPU cores, %.0f s; the hexahedral "
-              "methods at their default error tolerance %.6g/255 where a series does not set one."
+              "methods at error tolerance %.6g/255 where a series does not set one."
               % (command.strip(), git_commit(), time.strftime("%Y-%m-%d"), stage.renderer_string(),
                  os.cpu_count() or 0, time.perf_counter() - started,
-                 255.0 * hexvolume.vtkHexahedralRayCastMapper().GetErrorTolerance()))
+                 255.0 * (SERIES_TOLERANCE if SERIES_TOLERANCE is not None
+                          else hexvolume.vtkHexahedralRayCastMapper().GetErrorTolerance())))
     write_csv(os.path.join(args.output, "results.csv"), rows)
     plots = plot(args.output, rows)
     target_lines = targets(rows, tables)
