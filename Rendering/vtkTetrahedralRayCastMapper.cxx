@@ -108,6 +108,7 @@ bool vtkTetrahedralRayCastMapper::UploadGeometry(vtkUnstructuredGrid* grid)
   {
     return false;
   }
+  this->GetPasses().SetMeshArrayTexture(TetrahedraArray, "TetrahedraTexture", GL_RGBA32UI, 4 * sizeof(uint32_t));
   this->NumberOfCells = mesh->GetNumberOfTetrahedra();
   return true;
 }
@@ -148,6 +149,7 @@ bool vtkTetrahedralRayCastMapper::UploadScalars(vtkDataArray* array, int associa
   {
     return false;
   }
+  this->GetPasses().SetMeshArrayTexture(PointsArray, "PointsTexture", GL_RGBA32F, 4 * sizeof(float));
   if (!cellScalars)
   {
     return true;
@@ -155,8 +157,13 @@ bool vtkTetrahedralRayCastMapper::UploadScalars(vtkDataArray* array, int associa
   std::vector<float> cellData(scalars.size());
   std::transform(scalars.begin(), scalars.end(), cellData.begin(), mapped);
   this->Impl->CellScalars = true;
-  return this->UploadMeshArray(
-    CellScalarsArray, "cell scalars", cellData.data(), cellData.size(), sizeof(float), true, false);
+  if (!this->UploadMeshArray(
+        CellScalarsArray, "cell scalars", cellData.data(), cellData.size(), sizeof(float), true, false))
+  {
+    return false;
+  }
+  this->GetPasses().SetMeshArrayTexture(CellScalarsArray, "CellScalarsTexture", GL_R32F, sizeof(float));
+  return true;
 }
 
 void vtkTetrahedralRayCastMapper::UploadTables(vtkLinearizedTransferFunction* transferFunction)
@@ -175,6 +182,7 @@ std::string vtkTetrahedralRayCastMapper::GetShaderDefinitions()
   d += this->MeshArrayDefinitions(PointsArray, "POINTS");
   d += this->MeshArrayDefinitions(CellScalarsArray, "CELL_SCALARS");
   d += Passes::Define("HV_CELL_SCALARS", this->Impl->CellScalars ? 1 : 0);
+  d += Passes::Define("HV_TABLE_TEXTURES", this->GetPasses().TablesFitTextures() ? 1 : 0);
   d += Passes::Define("HV_NEGATIVE_BIT", std::to_string(vtkTetrahedralMesh::kNegativeBit) + "u");
   return d;
 }

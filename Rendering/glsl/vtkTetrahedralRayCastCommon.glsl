@@ -11,19 +11,25 @@
 // it is larger than a block may be (vtkHexVolumeRayCastPasses::UploadMeshArray); the
 // shaders read it through TetrahedronWord, PointAt, CellScalarAt and BoundaryFace. A
 // declared std430 block counts against its stage's block limit, read or not: each pass
-// declares only the arrays it reads.
+// declares only the arrays it reads. An array of one block is read through a buffer
+// texture over it where the mapper made one (HV_<NAME>_TEXTURE), as in the hexahedral
+// shaders (docs/hexahedral-ray-casting.md, section 10).
 //VTK::RayCastStorageCommon::Dec
 #ifdef HV_RESOLVE_PASS
 // 8 words per tetrahedron: its 4 point ids in increasing order, then per face f
 // (opposite corner f) (neighbour << 2) | neighbour's face, or -1 on the boundary.
-#if HV_TETRAHEDRA_BLOCKS == 1
+#if HV_TETRAHEDRA_TEXTURE
+uniform usamplerBuffer TetrahedraTexture; // rgba32ui, two texels per tetrahedron
+#elif HV_TETRAHEDRA_BLOCKS == 1
 layout(std430, binding = HV_TETRAHEDRA_BINDING) readonly buffer TetrahedraBuffer { uint Tetrahedra[]; };
 #else
 layout(std430, binding = HV_TETRAHEDRA_BINDING) readonly buffer TetrahedraBuffer { uint Tetrahedra[]; } TetrahedraBlocks[HV_TETRAHEDRA_BLOCKS];
 #endif
 #if HV_CELL_SCALARS
 // Cell data: the scalar of each tetrahedron (NaN where not finite).
-#if HV_CELL_SCALARS_BLOCKS == 1
+#if HV_CELL_SCALARS_TEXTURE
+uniform samplerBuffer CellScalarsTexture; // r32f
+#elif HV_CELL_SCALARS_BLOCKS == 1
 layout(std430, binding = HV_CELL_SCALARS_BINDING) readonly buffer CellScalarsBuffer { float CellScalars[]; };
 #else
 layout(std430, binding = HV_CELL_SCALARS_BINDING) readonly buffer CellScalarsBuffer { float CellScalars[]; } CellScalarsBlocks[HV_CELL_SCALARS_BLOCKS];
@@ -39,7 +45,9 @@ layout(std430, binding = HV_BOUNDARY_BINDING) readonly buffer BoundaryBuffer { u
 #endif
 #endif
 // Per point: its position, then its scalar (point data; NaN where not finite).
-#if HV_POINTS_BLOCKS == 1
+#if HV_POINTS_TEXTURE
+uniform samplerBuffer PointsTexture; // rgba32f
+#elif HV_POINTS_BLOCKS == 1
 layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { vec4 Points[]; };
 #else
 layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { vec4 Points[]; } PointsBlocks[HV_POINTS_BLOCKS];
@@ -47,7 +55,9 @@ layout(std430, binding = HV_POINTS_BINDING) readonly buffer PointsBuffer { vec4 
 
 vec4 PointAt(uint id)
 {
-#if HV_POINTS_BLOCKS == 1
+#if HV_POINTS_TEXTURE
+  return texelFetch(PointsTexture, int(id));
+#elif HV_POINTS_BLOCKS == 1
   return Points[id];
 #else
   vec4 p = vec4(0.0);
@@ -62,7 +72,9 @@ vec4 PointAt(uint id)
 // Word k of tetrahedron `tet`: point id k (k < 4), or the neighbour across face k - 4.
 uint TetrahedronWord(uint tet, uint k)
 {
-#if HV_TETRAHEDRA_BLOCKS == 1
+#if HV_TETRAHEDRA_TEXTURE
+  return texelFetch(TetrahedraTexture, int(2u * tet + k / 4u))[k % 4u];
+#elif HV_TETRAHEDRA_BLOCKS == 1
   return Tetrahedra[8u * tet + k];
 #else
   uint word = 0xFFFFFFFFu;
@@ -82,7 +94,9 @@ int NeighborWord(uint tet, uint face)
 #if HV_CELL_SCALARS
 float CellScalarAt(uint tet)
 {
-#if HV_CELL_SCALARS_BLOCKS == 1
+#if HV_CELL_SCALARS_TEXTURE
+  return texelFetch(CellScalarsTexture, int(tet)).x;
+#elif HV_CELL_SCALARS_BLOCKS == 1
   return CellScalars[tet];
 #else
   float s = 0.0;
@@ -135,8 +149,15 @@ float OutwardSign(int f, bool negative)
 // The control-point table (docs/tetrahedral-path.md): per bin of the node range, the two nodes above its start and the two
 // below its end.
 layout(std430, binding = HV_TABLE_BINDING) readonly buffer ControlPointBuffer { vec4 ControlPoints[]; };
+#if HV_TABLE_TEXTURES
+uniform samplerBuffer TFNodesTexture;  // r32f
+uniform samplerBuffer PsiTableTexture; // r32f
+#define HV_TF_FLOAT(k) texelFetch(TFNodesTexture, k).x
+#define HV_PSI_ENTRY(k) texelFetch(PsiTableTexture, k).x
+#else
 layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
 layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
+#endif
 
 //VTK::RayCastListCommon::Dec
 
