@@ -133,17 +133,6 @@ uint BoundaryFace(uint i)
 }
 #endif
 
-// The transfer function's nodes and the psi table, read through buffer textures over
-// their storage buffers where they fit one (as the mesh arrays, above).
-#if HV_TABLE_TEXTURES
-uniform samplerBuffer TFNodesTexture;  // r32f
-uniform samplerBuffer PsiTableTexture; // r32f
-#define HV_TF_FLOAT(k) texelFetch(TFNodesTexture, k).x
-#define HV_PSI_ENTRY(k) texelFetch(PsiTableTexture, k).x
-#else
-layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
-layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
-#endif
 // One bit per cell: the transfer function gives its scalar range some extinction
 // (vtkHexahedralRayCastMapper::UploadTables). Without it the cell is empty space.
 #if HV_TABLE_TEXTURES

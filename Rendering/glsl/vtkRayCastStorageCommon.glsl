@@ -20,3 +20,18 @@
       } \
     } \
   }
+
+// The transfer function's nodes and the psi table (vtkHexVolumeNumerics.glsl reads them
+// through HV_TF_FLOAT and HV_PSI_ENTRY): through buffer textures over their storage
+// buffers where they fit one (HV_TABLE_TEXTURES, vtkHexVolumeRayCastPasses::
+// TablesFitTextures), as the mesh arrays of one block (docs/hexahedral-ray-casting.md,
+// section 10).
+#if HV_TABLE_TEXTURES
+uniform samplerBuffer TFNodesTexture;  // r32f
+uniform samplerBuffer PsiTableTexture; // r32f
+#define HV_TF_FLOAT(k) texelFetch(TFNodesTexture, k).x
+#define HV_PSI_ENTRY(k) texelFetch(PsiTableTexture, k).x
+#else
+layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
+layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
+#endif

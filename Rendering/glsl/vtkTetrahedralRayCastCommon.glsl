@@ -149,15 +149,6 @@ float OutwardSign(int f, bool negative)
 // The control-point table (docs/tetrahedral-path.md): per bin of the node range, the two nodes above its start and the two
 // below its end.
 layout(std430, binding = HV_TABLE_BINDING) readonly buffer ControlPointBuffer { vec4 ControlPoints[]; };
-#if HV_TABLE_TEXTURES
-uniform samplerBuffer TFNodesTexture;  // r32f
-uniform samplerBuffer PsiTableTexture; // r32f
-#define HV_TF_FLOAT(k) texelFetch(TFNodesTexture, k).x
-#define HV_PSI_ENTRY(k) texelFetch(PsiTableTexture, k).x
-#else
-layout(std430, binding = HV_TRANSFER_FUNCTION_BINDING) readonly buffer TransferFunctionBuffer { float TFNodes[]; };
-layout(std430, binding = HV_PSI_BINDING) readonly buffer PsiBuffer { float PsiTable[]; };
-#endif
 
 //VTK::RayCastListCommon::Dec
 
