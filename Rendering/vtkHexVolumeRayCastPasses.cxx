@@ -1206,9 +1206,14 @@ bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, Comput
   height = (height + spacing - 1) / spacing;
   const long long rowBytes = static_cast<long long>(kRayStateBytes) * width;
   long long rows = height;
-  if (this->MaxStorageBlockSize > 0)
+  long long limit = this->MaxStorageBlockSize;
+  if (this->RayStateCap > 0 && (limit <= 0 || this->RayStateCap < limit))
   {
-    rows = std::max<long long>(1, std::min<long long>(height, this->MaxStorageBlockSize / rowBytes));
+    limit = this->RayStateCap;
+  }
+  if (limit > 0)
+  {
+    rows = std::max<long long>(1, std::min<long long>(height, limit / rowBytes));
   }
   const size_t rays = static_cast<size_t>(rows) * static_cast<size_t>(width);
   if (this->BufferBytes[RayStateBinding] < rays * kRayStateBytes)

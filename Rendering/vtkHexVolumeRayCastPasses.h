@@ -310,6 +310,13 @@ public:
    */
   void SetSampleSpacing(int spacing) { this->SampleSpacing = std::max(1, spacing); }
   /**
+   * Largest storage block the resumable resolve's ray states may take, in bytes, below
+   * this OpenGL's limit (0, the default: that limit alone). A viewport whose rays'
+   * states exceed it is resolved in bands of rows, each band's rays in one block
+   * (vtkMeshRayCastMapper::MaximumRayStateBufferSize).
+   */
+  void SetRayStateCap(long long bytes) { this->RayStateCap = std::max<long long>(0, bytes); }
+  /**
    * Definitions of a lighter variant of the resumable resolve for the rays' first
    * dispatches (empty, the default: Render()'s program only). Where that variant meets
    * work only the full one (Render()'s definitions) compiles, it defers the ray at that
@@ -423,6 +430,7 @@ private:
   int ResultSize[2] = { 0, 0 };
   vtkShaderProgram* Composite = nullptr; // owned by the window's shader cache
   int SampleSpacing = 1;
+  long long RayStateCap = 0;
   int Dispatches = 0;
   int Bands = 0;
   unsigned int VertexArray = 0;

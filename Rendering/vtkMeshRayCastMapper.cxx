@@ -442,6 +442,7 @@ void vtkMeshRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const std::string profile = this->Profile ? Passes::Define("HV_PROFILE", 1) : std::string();
   const int spacing = this->ChooseImageSampleDistance(vol);
   b.GL.SetSampleSpacing(spacing);
+  b.GL.SetRayStateCap(this->MaximumRayStateBufferSize);
   this->LastImageSampleDistance = spacing;
   const int programs = b.GL.GetNumberOfPrograms();
   const double passesStart = vtkTimerLog::GetUniversalTime();
@@ -468,6 +469,7 @@ void vtkMeshRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
   os << indent << "MaximumBufferSize: " << this->MaximumBufferSize << "\n";
+  os << indent << "MaximumRayStateBufferSize: " << this->MaximumRayStateBufferSize << "\n";
   os << indent << "UseBufferTextures: " << this->UseBufferTextures << "\n";
   os << indent << "UseDepthBuffer: " << this->UseDepthBuffer << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";

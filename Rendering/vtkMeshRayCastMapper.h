@@ -70,6 +70,19 @@ public:
 
   ///@{
   /**
+   * Largest storage block a compute resolve's ray states may take, in bytes (default 0:
+   * OpenGL's limit, GL_MAX_SHADER_STORAGE_BLOCK_SIZE). A viewport whose rays' states
+   * (80 bytes a ray, at the image sample distance's grid) exceed it is resolved in bands
+   * of rows that fit (GetLastNumberOfBands): the same image, with the resolve's ray
+   * states and lists allocated for one band (they grow, never shrink). A fragment
+   * resolve has no ray states.
+   */
+  vtkSetClampMacro(MaximumRayStateBufferSize, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(MaximumRayStateBufferSize, vtkIdType);
+  ///@}
+
+  ///@{
+  /**
    * Read the mesh arrays and the tables through buffer textures over their storage
    * buffers where they fit (default on: on llvmpipe a texel fetch is about a third of
    * the cost of the storage loads; docs/hexahedral-ray-casting.md, section 10). Off: the
@@ -348,6 +361,7 @@ protected:
 
   double EarlyRayTerminationOpacity = 0.999;
   vtkIdType MaximumBufferSize = 0;
+  vtkIdType MaximumRayStateBufferSize = 0;
   vtkTypeBool UseBufferTextures = 1;
   bool UseDepthBuffer = true;
   bool Profile = false;

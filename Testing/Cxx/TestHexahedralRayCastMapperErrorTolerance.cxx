@@ -7,7 +7,9 @@
 // tolerance (1/512) the annulus sectors and the adaptive method on the 3x3x3 trilinear
 // field are within 2/255, and the image with rays deferred to the full variant
 // (SetDeferRefinement, the default) is the full variant's alone, pixel for pixel, with
-// some rays deferred over the cases (and where rays were, at image sample distance 2 too). Tolerance 0 (the fixed rule) is printed for comparison.
+// some rays deferred over the cases (and where rays were, at image sample distance 2
+// too, and in bands of 10 rows: MaximumRayStateBufferSize). Tolerance 0 (the fixed rule)
+// is printed for comparison.
 #include "HexVolumeMapperTestUtilities.h"
 
 #include "vtkCellArray.h"
@@ -94,6 +96,8 @@ int TestHexahedralRayCastMapperErrorTolerance(int argc, char* argv[])
   double worstExcess = -1e30; // max error - (tolerance + 1/255), in 1/255 units
   vtkIdType deferredRays = 0;  // over the default-tolerance frames
   vtkIdType coarseDeferredRays = 0; // the same at image sample distance 2
+  int bandedRuns = 0;                // frames with deferred rays rendered in bands too
+  const vtkIdType kRayStateBytes = 80; // vtkMeshRayCastMapper::MaximumRayStateBufferSize
   for (const Case& c : cases)
   {
     HV_CHECK(c.Mesh && c.Mesh->GetNumberOfCells() > 0, c.Name << ": not read");
@@ -164,6 +168,20 @@ int TestHexahedralRayCastMapperErrorTolerance(int argc, char* argv[])
                    << "/255");
             if (deferred > 0)
             {
+              // The same in bands of 10 rows (ray states capped), each band's deferred
+              // rays resumed before the next band starts.
+              scene.Mapper->SetMaximumRayStateBufferSize(kRayStateBytes * size * 10);
+              vtkSmartPointer<vtkImageData> banded = scene.Render();
+              const int bands = scene.Mapper->GetLastNumberOfBands();
+              const vtkIdType bandedDeferred = scene.Mapper->GetLastNumberOfDeferredRays();
+              scene.Mapper->SetMaximumRayStateBufferSize(0);
+              const hvtest::ImageErrors bd = hvtest::Compare8Bit(banded, full);
+              std::cout << " (" << bands << " bands: deferred " << bandedDeferred << ", max " << bd.Maximum << ");";
+              bandedRuns += bands > 1 ? 1 : 0;
+              HV_CHECK(bands == (size + 9) / 10 && bandedDeferred == deferred && bd.Maximum == 0.0 &&
+                  bd.NonFinite == 0,
+                "\n" << c.Name << ", " << methodName << ", in " << bands << " bands: " << bandedDeferred
+                     << " rays deferred (" << deferred << " in one band), the image off by " << bd.Maximum << "/255");
               // The same with every other ray cast (a coarse grid of rays, the
               // interactive path): the deferred rays come back to their samples.
               scene.Mapper->AutoAdjustSampleDistancesOff();
@@ -193,5 +211,6 @@ int TestHexahedralRayCastMapperErrorTolerance(int argc, char* argv[])
   std::cout << "rays deferred to the full variant: " << deferredRays << "\n";
   std::cout << "at image sample distance 2: " << coarseDeferredRays << "\n";
   HV_CHECK(deferredRays > 0 && coarseDeferredRays > 0, "no ray was deferred to the full variant");
+  HV_CHECK(bandedRuns > 0, "no frame with deferred rays was rendered in bands");
   return EXIT_SUCCESS;
 }
