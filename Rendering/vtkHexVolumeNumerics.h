@@ -992,14 +992,12 @@ inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T
   const T kappaMax = std::max(std::max(std::max(kF.x, kF.y), kF.z), std::max(std::max(kB.x, kB.y), kB.z));
   const T D = L * (lb - la);
   const T sensitivity = ScalarSensitivity(tfi, tauMax, kappaMax);
-  int count = ChordSubPieces(c, la, lb,
-    AllowedScalarDeviation(PieceBudget(integrator.ErrorPerLength, T(0), D, T(0), frontTransmittance), D, sensitivity));
-  if (count > 1)
-  {
-    const T opacity = T(1) - std::exp(-D * (tauF + tauB) * T(0.5));
-    const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
-    count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
-  }
+  // The chord's opacity for the opacity share: the shader runs this for every piece
+  // anyway (llvmpipe runs both sides of a branch), so it is not put behind a first
+  // test with the length share alone (which gives the same count wherever it gives 1).
+  const T opacity = T(1) - std::exp(-D * (tauF + tauB) * T(0.5));
+  const T budget = PieceBudget(integrator.ErrorPerLength, integrator.ErrorPerOpacity, D, opacity, frontTransmittance);
+  const int count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
   // Sub-pieces share their ends: each end is evaluated once, and the chord is
   // integrated in one place (one copy in the shader).
   PieceResult<T> result;
@@ -1077,17 +1075,26 @@ inline void ForEachMonotonePiece(const T c[4], T la, T lb, const TransferFunctio
   const int n = tf.NumberOfNodes;
   // Increasing: nodes K+1, K+2, ... with f(la) < node < f(lb) (node > f(la) by the
   // choice of K); decreasing: nodes K, K-1, ... with f(lb) < node < f(la). One loop for
-  // both directions, so that the shader's lanes going up and down run it together.
-  while (increasing ? (cursor.K + 1 < n && cursor.Upper.Scalar < fb)
-                    : (cursor.K >= 0 && cursor.Lower.Scalar > fb))
+  // both directions, so that the shader's lanes going up and down run it together, and
+  // one visit in it, the part's last piece (to lb) its last pass: the shader inlines
+  // the visit (the piece's integration) once, not twice.
+  for (bool last = false; !last;)
   {
-    const T node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
-    const T cross = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
-    visit(start, cross, cursor.K);
-    start = cross;
-    StepCursor(tf, cursor, increasing);
+    last = !(increasing ? (cursor.K + 1 < n && cursor.Upper.Scalar < fb)
+                        : (cursor.K >= 0 && cursor.Lower.Scalar > fb));
+    T end = lb;
+    if (!last)
+    {
+      const T node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
+      end = std::max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
+    }
+    visit(start, end, cursor.K);
+    start = end;
+    if (!last)
+    {
+      StepCursor(tf, cursor, increasing);
+    }
   }
-  visit(start, lb, cursor.K);
 }
 
 /**

@@ -911,15 +911,11 @@ PieceResult IntegratePieceLinearControlled(vec4 c, float la, float lb, float L, 
   float kappaMax = max(max(max(kF.x, kF.y), kF.z), max(max(kB.x, kB.y), kB.z));
   float D = L * (lb - la);
   float sensitivity = ScalarSensitivity(tfi, tauMax, kappaMax);
-  // The length share alone first (the C++ IntegratePieceLinearControlled).
-  int count = ChordSubPieces(c, la, lb,
-    AllowedScalarDeviation(PieceBudget(ErrorPerLength, 0.0, D, 0.0, frontTransmittance), D, sensitivity));
-  if (count > 1)
-  {
-    float opacity = 1.0 - exp(-D * (tauF + tauB) * 0.5);
-    float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
-    count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
-  }
+  // Both shares at once (the C++ IntegratePieceLinearControlled): a test of the length
+  // share alone first would run its exp and second count in every lane anyway.
+  float opacity = 1.0 - exp(-D * (tauF + tauB) * 0.5);
+  float budget = PieceBudget(ErrorPerLength, ErrorPerOpacity, D, opacity, frontTransmittance);
+  int count = ChordSubPieces(c, la, lb, AllowedScalarDeviation(budget, D, sensitivity));
   // Sub-pieces share their ends (the C++'s loop): one copy of the chord's integration.
   PieceResult result = EmptyPiece();
   float h = lb - la;
@@ -1071,16 +1067,25 @@ void IntegrateMonotonePiece(vec4 c, float la, float lb, float L, bool first,
   }
   float start = la;
   int n = NumberOfNodes;
-  while (increasing ? (cursor.K + 1 < n && cursor.Upper.Scalar < fb)
-                    : (cursor.K >= 0 && cursor.Lower.Scalar > fb))
+  // One VisitPiece, the part's last piece its last pass (the C++'s loop): each inlined
+  // copy of the integration costs llvmpipe time in every lane, taken or not.
+  for (bool last = false; !last;)
   {
-    float node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
-    float cross = max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
-    VisitPiece(c, start, cross, L, CursorInterval(cursor), acc);
-    start = cross;
-    StepCursor(cursor, increasing);
+    last = !(increasing ? (cursor.K + 1 < n && cursor.Upper.Scalar < fb)
+                        : (cursor.K >= 0 && cursor.Lower.Scalar > fb));
+    float end = lb;
+    if (!last)
+    {
+      float node = increasing ? cursor.Upper.Scalar : cursor.Lower.Scalar;
+      end = max(start, FindCubicCrossing(c, la, lb, fa, fb, node));
+    }
+    VisitPiece(c, start, end, L, CursorInterval(cursor), acc);
+    start = end;
+    if (!last)
+    {
+      StepCursor(cursor, increasing);
+    }
   }
-  VisitPiece(c, start, lb, L, CursorInterval(cursor), acc);
 }
 
 // The interval where this invocation's last IntegrateSegment ended (the C++

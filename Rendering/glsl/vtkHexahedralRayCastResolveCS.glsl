@@ -259,6 +259,9 @@ const uint kPhaseLocate = 1u; // walking back to the cell of the ray origin
 const uint kPhaseSeek = 2u;   // looking for the next entry in the crossing list
 const uint kPhaseWalk = 3u;   // walking and integrating through the mesh
 const uint kPhaseDone = 4u;
+// Left, unchanged since its last step but for this phase, to the full variant (set by
+// a deferring variant; stored as kPhaseWalk): the loops' tests of the phase end it.
+const uint kPhaseDeferred = 5u;
 
 struct Ray
 {
@@ -354,12 +357,12 @@ void BlendSegment(inout Ray r, vec4 c, float L)
 #else
   PieceResult segment = IntegrateSegment(c, L);
 #ifdef HV_QUADRATURE_DEFERRED
-  if (PieceNeedsRefinement)
-  {
-    return; // the ray is deferred, its state that before this segment (WalkStep)
-  }
+  // Not where the ray is deferred: its state stays that before this segment (WalkStep).
+  if (!PieceNeedsRefinement)
 #endif
-  CompositeFrontToBack(r.Acc, segment);
+  {
+    CompositeFrontToBack(r.Acc, segment);
+  }
 #endif
 }
 
@@ -519,7 +522,6 @@ void ForgetCrossings(inout Ray r)
 }
 uint CellSegments = 0u; // cells this invocation walked, summed into Counters once
 bool NeededTruePath = false; // some segment of this invocation's needed the true path
-bool Deferred = false;       // the ray is left, unchanged since its last step, to the full variant
 
 // Start a walk in `cell` at (t0, p0), entered through `entryFace` (-1: p0 is inside).
 void BeginWalk(inout Ray r, uint cell, int entryFace, float t0, vec3 p0)
@@ -638,35 +640,22 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
     BeginShadedSegment(c, field, o, d, t0, t1, p0, p1);
 #endif
     float L = (t1 - t0) * worldLength;
-#ifdef HV_ERROR_CONTROL
+#ifdef HV_TRUE_PATH
+    // Compiled only where some cell is marked (a mesh without one pays nothing for it).
     TruePath path;
     path.Parts = 1;
     path.Straight = true;
     path.Cubic = cubic;
-#ifdef HV_TRUE_PATH
-    // Compiled only where some cell is marked (a mesh without one pays nothing for it).
     if (HV_CELL_SCALARS == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
     {
       path = PlanTruePath(c, L, cubic, r.Acc.Transmittance);
       NeededTruePath = true;
     }
-#elif defined(HV_TRUE_PATH_DEFERRED)
-    // The variant without the true path: the ray is handed, at this segment, to the one
-    // with it (vtkHexVolumeRayCastPasses::SetFirstDispatchDefinitions).
-    if (HV_CELL_SCALARS == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
-    {
-      --CellSegments; // walked again by the full variant
-      NeededTruePath = true;
-      Deferred = true;
-      return;
-    }
-#endif
 #ifdef HV_SHADE
     ShadedSegment whole = Shading;
 #endif
     for (int k = 0; k < path.Parts && (k == 0 || r.Acc.Transmittance > MinimumTransmittance); ++k)
     {
-#ifdef HV_TRUE_PATH
       if (!path.Straight)
       {
         path.Cubic = TruePathPart(path, k, field, o, d, t0, t1, p0, p1, cubic);
@@ -687,20 +676,36 @@ void WalkStep(inout Ray r, vec3 o, vec3 d, float worldLength, float tMax)
         }
 #endif
       }
-#endif
       FrontTransmittance = r.Acc.Transmittance;
       BlendSegment(r, path.Cubic, L / float(path.Parts));
-#ifdef HV_QUADRATURE_DEFERRED
-      if (PieceNeedsRefinement)
-      {
-        --CellSegments; // walked again by the full variant, which refines the piece
-        Deferred = true;
-        return;
-      }
-#endif
     }
 #else
+#ifdef HV_TRUE_PATH_DEFERRED
+    // The variant without the true path: the ray is handed, at this segment, to the one
+    // with it (vtkHexVolumeRayCastPasses::SetFirstDispatchDefinitions).
+    if (HV_CELL_SCALARS == 0 && !c.Collapsed && SegmentNeedsTruePath(cell, L, r.Acc.Transmittance))
+    {
+      --CellSegments; // walked again by the full variant
+      NeededTruePath = true;
+      r.Phase = kPhaseDeferred;
+      return;
+    }
+#endif
+    // Without the true path a segment is one part, and no loop of parts: the deferral
+    // below, leaving that loop from within, cost 6% of the instructions of a Blunt Fin
+    // frame (quadrature, 1/512; docs/error-control.md, section 5).
+#ifdef HV_ERROR_CONTROL
+    FrontTransmittance = r.Acc.Transmittance;
+#endif
     BlendSegment(r, cubic, L);
+#ifdef HV_QUADRATURE_DEFERRED
+    if (PieceNeedsRefinement)
+    {
+      --CellSegments; // walked again by the full variant, which refines the piece
+      r.Phase = kPhaseDeferred;
+      return;
+    }
+#endif
 #endif
   }
   if (clipped || r.Acc.Transmittance <= MinimumTransmittance)
@@ -872,14 +877,14 @@ void main()
   ErrorPerOpacity = 0.5 * IntegrationTolerance;
 #endif
   int steps = 0;
-  while (steps < StepsPerDispatch && r.Phase != kPhaseDone && !Deferred)
+  while (steps < StepsPerDispatch && r.Phase < kPhaseDone)
   {
     if (r.Phase == kPhaseWalk)
     {
       // The walk's own loop, so that the rays of a vector walk side by side for as long
       // as they walk (a ray done with its walk waits for the others, rather than every
       // step running the seek and locate code for whichever lane needs it).
-      for (; steps < StepsPerDispatch && r.Phase == kPhaseWalk && !Deferred; ++steps)
+      for (; steps < StepsPerDispatch && r.Phase == kPhaseWalk; ++steps)
       {
         WalkStep(r, o, d, worldLength, tMax);
       }
@@ -895,6 +900,11 @@ void main()
       ++steps;
     }
   }
+  bool deferred = r.Phase == kPhaseDeferred;
+  if (deferred)
+  {
+    r.Phase = kPhaseWalk;
+  }
   if (CellSegments > 0u)
   {
     atomicAdd(Counters[HV_COUNTER_CELL_SEGMENTS], CellSegments);
@@ -902,7 +912,7 @@ void main()
 #ifdef HV_DEFERRING
   // Of the rays' first dispatches, counted alike by both variants where there are two
   // (the mapper chooses from them whether the deferring one pays).
-  if (Resuming == 0 && (CellSegments > 0u || Deferred))
+  if (Resuming == 0 && (CellSegments > 0u || deferred))
   {
     atomicAdd(Counters[HV_COUNTER_WALKED_RAYS], 1u);
   }
@@ -931,7 +941,7 @@ void main()
   else
   {
     StoreRay(ray, r);
-    if (Deferred)
+    if (deferred)
     {
       DeferRay(ray);
     }
