@@ -969,10 +969,8 @@ inline PieceResult<T> IntegratePieceLinear(const T c[4], T la, T lb, T L, const 
 /**
  * Adaptive linear to a budget: the piece is cut into ChordSubPieces, so that each
  * chord is within the scalar error the ray's budget allows here, and each sub-piece
- * is pre-integrated. The length share of the budget is tried alone first: the opacity
- * share only adds to it, so where the length share needs no cut, neither does the sum
- * (its exp is then not taken), and the whole chord is integrated from the end values at
- * hand.
+ * is pre-integrated (both shares of the budget at once; a piece that needs no cut is
+ * the whole chord, integrated from the end values at hand).
  */
 template <typename T>
 inline PieceResult<T> IntegratePieceLinearControlled(const T c[4], T la, T lb, T L, const IntervalLinear<T>& tfi,
