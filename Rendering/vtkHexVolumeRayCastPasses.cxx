@@ -525,15 +525,17 @@ void vtkHexVolumeRayCastPasses::ReleaseMeshArray(int array)
   a = MeshArray();
 }
 
+long long vtkHexVolumeRayCastPasses::StorageBlockLimit(long long cap) const
+{
+  const long long limit = this->MaxStorageBlockSize;
+  return cap > 0 && (limit <= 0 || cap < limit) ? cap : limit;
+}
+
 bool vtkHexVolumeRayCastPasses::UploadMeshArray(int array, const char* name, const void* data, size_t records,
   size_t recordBytes, bool inResolve, bool inBoundary, long long cap, Stages stages, std::string& error)
 {
   const long long bytes = static_cast<long long>(records * recordBytes);
-  long long limit = this->MaxStorageBlockSize;
-  if (cap > 0 && (limit <= 0 || cap < limit))
-  {
-    limit = cap;
-  }
+  const long long limit = this->StorageBlockLimit(cap);
   // One block when it fits, as before; otherwise as many records per block as fit, a
   // constant of the shader variant (its division compiles to a multiplication).
   size_t blocks = 1;
@@ -1206,11 +1208,7 @@ bool vtkHexVolumeRayCastPasses::ResolveResumable(ComputeProgram* resolve, Comput
   height = (height + spacing - 1) / spacing;
   const long long rowBytes = static_cast<long long>(kRayStateBytes) * width;
   long long rows = height;
-  long long limit = this->MaxStorageBlockSize;
-  if (this->RayStateCap > 0 && (limit <= 0 || this->RayStateCap < limit))
-  {
-    limit = this->RayStateCap;
-  }
+  const long long limit = this->StorageBlockLimit(this->RayStateCap);
   if (limit > 0)
   {
     rows = std::max<long long>(1, std::min<long long>(height, limit / rowBytes));

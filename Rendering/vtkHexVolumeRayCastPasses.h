@@ -373,6 +373,9 @@ private:
     vtkShaderProgram* Resolve = nullptr;
     bool Compute = false; // Resolve is a ComputeProgram, this object's (not the cache's)
   };
+  /// The largest storage block allowed: this OpenGL's, or `cap` bytes where smaller
+  /// (cap > 0); 0 where neither is known.
+  long long StorageBlockLimit(long long cap) const;
   bool ReadyPrograms(const Shaders& shaders, const std::string& definitions, ProgramPair*& programs,
     std::string& error, bool resolveOnly = false);
 

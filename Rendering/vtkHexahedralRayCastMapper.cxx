@@ -663,8 +663,9 @@ std::string vtkHexahedralRayCastMapper::GetShaderDefinitions()
 // 4): on llvmpipe that code costs every step of every ray whether or not it runs, so the
 // rays that never need it should not carry it. Where most rays need it (a mesh whose
 // cells are all curved) they would only start in the light variant to be handed over:
-// the full variant alone, chosen from the last frame's rays (both variants count them alike, in their first dispatch), or before any
-// frame has walked a ray, where nearly every cell is curved.
+// there the full variant runs alone, chosen from the last frame's rays (both variants
+// count them alike, in their first dispatch), or, before any frame has walked a ray,
+// where nearly every cell is curved.
 std::string vtkHexahedralRayCastMapper::GetFirstDispatchDefinitions()
 {
   const Internals& impl = *this->Impl;

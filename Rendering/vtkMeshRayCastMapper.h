@@ -237,8 +237,8 @@ public:
   /// Compute dispatches of the last frame's resumable resolve, and the bands of rows
   /// it was split in (0 for a fragment resolve); counted with or without Profile.
   /// DeferredRays: rays a lighter first variant of the resolve left to the full one
-  /// (vtkHexahedralRayCastMapper: rays that meet a segment needing the true path; 0
-  /// when the frame ran one variant).
+  /// (vtkHexahedralRayCastMapper: rays that meet a segment needing the true path or a
+  /// quadrature piece its bound does not clear; 0 when the frame ran one variant).
   vtkGetMacro(LastNumberOfDispatches, int);
   vtkGetMacro(LastNumberOfBands, int);
   vtkGetMacro(LastNumberOfDeferredRays, vtkIdType);

@@ -110,17 +110,18 @@ double Median(std::vector<double> values)
 // The profile of each timed frame, as the mapper left it; their medians, one by one.
 struct ProfileFrames
 {
-  std::vector<double> Values[13];
+  static constexpr int kCounts = 13;
+  std::vector<double> Values[kCounts];
 
   void Add(vtkMeshRayCastMapper* m)
   {
-    const double v[13] = { m->GetLastBoundaryPassTime(), m->GetLastResolvePassTime(),
+    const double v[kCounts] = { m->GetLastBoundaryPassTime(), m->GetLastResolvePassTime(),
       m->GetLastCompositePassTime(), double(m->GetLastNumberOfDispatches()), double(m->GetLastNumberOfCrossings()),
       double(m->GetLastNumberOfCoveredPixels()), double(m->GetLastNumberOfCellSegments()),
       double(m->GetLastNumberOfIntegratedPieces()), double(m->GetLastNumberOfPatchTests()),
       double(m->GetLastNumberOfTransferFunctionReads()), double(m->GetLastNumberOfPsiTableReads()),
       double(m->GetLastNumberOfMappedPoints()), double(m->GetLastNumberOfDeferredRays()) };
-    for (int k = 0; k < 13; ++k)
+    for (int k = 0; k < kCounts; ++k)
     {
       this->Values[k].push_back(v[k]);
     }
@@ -129,10 +130,10 @@ struct ProfileFrames
   hexvolume::ProfileResult Medians() const
   {
     hexvolume::ProfileResult p;
-    double* out[13] = { &p.BoundaryPass, &p.ResolvePass, &p.CompositePass, &p.Dispatches, &p.Crossings,
+    double* out[kCounts] = { &p.BoundaryPass, &p.ResolvePass, &p.CompositePass, &p.Dispatches, &p.Crossings,
       &p.CoveredPixels, &p.CellSegments, &p.IntegratedPieces, &p.PatchTests, &p.TransferFunctionReads,
       &p.PsiTableReads, &p.MappedPoints, &p.DeferredRays };
-    for (int k = 0; k < 13; ++k)
+    for (int k = 0; k < kCounts; ++k)
     {
       *out[k] = Median(this->Values[k]);
     }

@@ -33,7 +33,7 @@ struct ProfileResult
   double TransferFunctionReads = 0.0; // floats
   double PsiTableReads = 0.0;         // floats
   double MappedPoints = 0.0;          // ray points mapped back into curved cells
-  double DeferredRays = 0.0;          // rays handed to the resolve variant with the true path
+  double DeferredRays = 0.0;          // rays handed to the resolve variant with the refinement
 };
 
 struct RenderResult

@@ -40,8 +40,8 @@ def jit_instructions(annotated):
     return total
 
 
-def run(binary, inputs, method, tolerance, size, work):
-    out = os.path.join(work, "callgrind.%d.out" % abs(hash((binary, tuple(inputs), method, tolerance))))
+def run(index, binary, inputs, method, tolerance, size, work):
+    out = os.path.join(work, "callgrind.%d.out" % index)
     command = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out, binary] + inputs + [
         "--method", method, "--error-tolerance", str(tolerance), "--size", "%dx%d" % (size, size),
         "--frames", "1", "-o", out + ".png"]
@@ -85,7 +85,8 @@ def main():
     jobs = [(b, d, m, t) for b in builds for d in chosen for m in args.methods.split(",") for t in tolerances]
     results = {}
     with tempfile.TemporaryDirectory() as work, concurrent.futures.ThreadPoolExecutor(2) as pool:
-        futures = {pool.submit(run, b[1], datasets[d], m, t, args.size, work): (b[0], d, m, t) for b, d, m, t in jobs}
+        futures = {pool.submit(run, i, b[1], datasets[d], m, t, args.size, work): (b[0], d, m, t)
+                   for i, (b, d, m, t) in enumerate(jobs)}
         for future in concurrent.futures.as_completed(futures):
             results[futures[future]] = future.result()
             print("%s %s %s %g: %d" % (futures[future] + (results[futures[future]],)), flush=True)
